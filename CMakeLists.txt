@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(pavedem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+# -ffp-contract=off: no fused multiply-add contraction, so results do not depend on how the compiler schedules a sum.
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -ffp-contract=off")
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+option(PAVEDEM_TESTS "Build the test suite" ON)
+option(PAVEDEM_BENCH "Build the benchmarks" OFF)
+
+file(GLOB_RECURSE PAVEDEM_SOURCES CONFIGURE_DEPENDS src/pavedem/*.cpp)
+add_library(pavedem_core STATIC ${PAVEDEM_SOURCES})
+target_include_directories(pavedem_core PUBLIC src)
+target_compile_definitions(pavedem_core PUBLIC PAVEDEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(pavedem_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
+                      tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
+
+add_executable(pavedem apps/pavedem_main.cpp)
+target_link_libraries(pavedem PRIVATE pavedem_core CLI11::CLI11)
+
+if(PAVEDEM_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PAVEDEM_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,65 @@
+// The pavedem command line: `pavedem run SCENE.toml`, `pavedem check SCENE.toml`.
+// Exit codes: 0 success, 2 bad input, 3 the simulation failed, 1 any other error.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+
+#include "pavedem/io/run.hpp"
+#include "pavedem/io/scene.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pavedem: discrete element simulation of asphalt mixture compaction"};
+  app.set_version_flag("--version", std::string(PAVEDEM_VERSION));
+  app.require_subcommand(1);
+
+  std::string scene_path, out_dir;
+  int threads = 0;
+  std::vector<std::string> overrides;
+
+  CLI::App* run = app.add_subcommand("run", "run a scene and write its run folder");
+  run->add_option("scene", scene_path, "scene file (TOML)")->required();
+  run->add_option("--out", out_dir, "run folder (default: runs/<scene name>)");
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  run->add_option("--set", overrides, "override a scene key, e.g. --set simulation.duration=0.5")->take_all();
+
+  CLI::App* check = app.add_subcommand("check", "validate a scene and print what would run");
+  check->add_option("scene", scene_path, "scene file (TOML)")->required();
+  check->add_option("--set", overrides, "override a scene key")->take_all();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+
+  try {
+    pavedem::io::Scene scene = pavedem::io::load_scene(scene_path, overrides);
+    if (check->parsed()) {
+      std::fputs(pavedem::io::describe(scene).c_str(), stdout);
+      std::puts("ok");
+      return 0;
+    }
+    pavedem::io::RunOptions opt;
+    opt.out_dir = out_dir.empty() ? "runs/" + std::filesystem::path(scene_path).stem().string() : out_dir;
+    opt.threads = threads;
+    const auto sum = pavedem::io::run_scene(scene, opt);
+    std::fputs(fmt::format("pavedem: {} particles, {} steps, {:.6g} s simulated in {:.3f} s ({:.3e} particle-steps/s); "
+                           "results in {}\n",
+                           sum.particles, sum.steps, sum.simulated_seconds, sum.wall_seconds,
+                           sum.particle_steps_per_second, opt.out_dir)
+                   .c_str(),
+               stderr);
+    return 0;
+  } catch (const pavedem::InputError& e) {
+    std::fprintf(stderr, "pavedem: error: %s\n", e.what());
+    return 2;
+  } catch (const pavedem::SimulationError& e) {
+    std::fprintf(stderr, "pavedem: simulation failed: %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pavedem: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,62 @@
+// The contact-law interface. The engine loop computes the geometry and kinematics of every contact (particle-particle
+// or particle-wall alike) and hands them to the law chosen for that pair of materials; the law returns the force and
+// keeps whatever per-contact state it needs in a flat history slot that the engine stores and carries across
+// neighbour-list rebuilds. Adding a law means one class and one line in contact/registry.cpp (docs/architecture.md).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "pavedem/core/types.hpp"
+#include "pavedem/particles/material.hpp"
+
+namespace pavedem {
+
+/// What the engine knows about one contact, in the world frame. "i" is the first particle; "j" the second particle
+/// or the wall.
+struct ContactKinematics {
+  Vec3 normal;           ///< unit normal pointing from i towards j (or towards the wall)
+  double overlap;        ///< m; > 0 when the surfaces interpenetrate, < 0 is a gap
+  Vec3 rel_velocity;     ///< velocity of i's surface point minus j's at the contact point, m/s
+  Vec3 rel_omega;        ///< omega_i - omega_j (wall: omega_i - omega_wall), rad/s; used by rolling resistance
+  double radius_eff;     ///< R* = Ri Rj / (Ri + Rj); Ri against a wall, m
+  double mass_eff;       ///< m* = mi mj / (mi + mj); mi against a wall, kg
+  double dt;             ///< time step, s
+};
+
+/// What a law returns for one contact.
+struct ContactResult {
+  Vec3 force = Vec3::Zero();         ///< force on i, world frame, N (j gets the opposite)
+  Vec3 torque = Vec3::Zero();        ///< extra torque on i that is not the lever arm of `force` (rolling), N m;
+                                     ///< j gets the opposite
+  double normal_force = 0.0;         ///< signed normal force magnitude, N; > 0 compressive
+  double stiffness = 0.0;            ///< tangent normal stiffness dF_n/d(overlap), N/m (servo gains, checks)
+  double energy = 0.0;               ///< elastic energy stored in the contact's springs, J
+  bool active = false;               ///< true while the contact carries load
+};
+
+struct LawContext {
+  const Material& a;  ///< material of particle i
+  const Material& b;  ///< material of j (particle or wall)
+};
+
+class ContactLaw {
+ public:
+  virtual ~ContactLaw() = default;
+  /// The `model = "..."` name used in scene files.
+  virtual std::string_view name() const = 0;
+  /// Number of doubles of per-contact history this law keeps (0..kMaxHistory). Zeroed when a contact is new.
+  virtual int history_size() const = 0;
+  /// How far past touching (m, a gap) the law still acts; the neighbour search includes it.
+  virtual double reach() const { return 0.0; }
+  /// Critical time step (s) for a contact of the smallest particle that can take part in it: `particle` is that
+  /// particle's material, `radius` and `mass` its size. The engine takes the minimum over all contacts that can occur.
+  virtual double critical_time_step(const Material& particle, double radius, double mass) const = 0;
+  /// The force of one contact. `history` points at history_size() doubles owned by this contact.
+  virtual void compute(const ContactKinematics& k, double* history, ContactResult& out) const = 0;
+};
+
+inline constexpr int kMaxHistory = 8;
+
+}  // namespace pavedem

@@ -1,0 +1,24 @@
+// The one table of contact laws, keyed by the `model = "..."` name of [[interaction]] tables.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pavedem/contact/law.hpp"
+#include "pavedem/io/section.hpp"
+
+namespace pavedem {
+
+struct LawEntry {
+  std::string name;     ///< scene-file name
+  std::string summary;  ///< one line for `pavedem check` and the docs
+  /// Builds the law for materials a (particle) and b (particle or wall), reading its own keys from `params`.
+  std::function<std::unique_ptr<ContactLaw>(io::Section& params, const Material& a, const Material& b)> make;
+};
+
+const std::vector<LawEntry>& contact_laws();
+std::vector<std::string> contact_law_names();
+
+}  // namespace pavedem

@@ -1,0 +1,54 @@
+// Prescribed and controlled motion of a rigid wall, as a list of components applied in order to the wall's t = 0
+// pose. Each component maps a pose (point c, orientation q, velocity of c, angular velocity) to a new one:
+//   velocity:  c += v * tau                               (tau = time since `start`, held after `end`)
+//   rotation:  rotate the pose about a fixed `pivot` and `axis` by angle Omega * tau
+//   vibration: c += A (sin(2 pi f tau + phi) - sin(phi)) d   (starts where the wall was placed)
+//   servo:     c += s d, where s is integrated from the servo velocity, which is updated after every force
+//              evaluation to drive the wall's reaction towards a target force (PFC-style servo).
+// Further kinds (the gyratory mould's precession, a paver's screed) are added as components here.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "pavedem/core/types.hpp"
+
+namespace pavedem {
+
+struct MotionComponent {
+  enum class Kind { Velocity, Rotation, Vibration, Servo } kind = Kind::Velocity;
+  double start = 0.0;                                        ///< s
+  double end = std::numeric_limits<double>::infinity();      ///< s
+  // velocity
+  Vec3 velocity = Vec3::Zero();  ///< m/s
+  // rotation
+  Vec3 pivot = Vec3::Zero();     ///< m
+  Vec3 axis = Vec3::UnitZ();     ///< unit
+  double angular_velocity = 0.0; ///< rad/s (right-hand rule about axis)
+  // vibration
+  double amplitude = 0.0;  ///< m
+  double frequency = 0.0;  ///< Hz
+  double phase = 0.0;      ///< rad
+  Vec3 direction = Vec3::UnitZ();  ///< unit; vibration direction, servo advance direction
+  // servo
+  double target_force = 0.0;  ///< N, the reaction the servo holds (particles pushing back against `direction`)
+  double gain = 0.0;          ///< m/(N s); 0 = automatic from the contact stiffness (alpha / (k dt))
+  double alpha = 0.5;         ///< automatic gain factor
+  double max_velocity = 1.0;  ///< m/s
+  double ramp = 0.0;          ///< s over which the target rises linearly from 0
+  // servo state (checkpointed)
+  double servo_offset = 0.0;    ///< s, m
+  double servo_velocity = 0.0;  ///< ds/dt, m/s
+
+  /// Active time since start at time t, clamped to [0, end - start].
+  double tau(double t) const;
+  bool active(double t) const { return t >= start && t <= end; }
+};
+
+struct WallMotion {
+  std::vector<MotionComponent> components;
+  bool has_servo() const;
+};
+
+}  // namespace pavedem

@@ -1,0 +1,107 @@
+#include "pavedem/geometry/wall.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace pavedem {
+
+double MotionComponent::tau(double t) const { return std::clamp(t, start, std::max(start, end)) - start; }
+
+bool WallMotion::has_servo() const {
+  return std::any_of(components.begin(), components.end(),
+                     [](const MotionComponent& c) { return c.kind == MotionComponent::Kind::Servo; });
+}
+
+void Wall::update_pose(double t) {
+  Vec3 c = point0;
+  Quat q = Quat::Identity();
+  Vec3 vc = Vec3::Zero();
+  Vec3 w = Vec3::Zero();
+  for (const MotionComponent& m : motion.components) {
+    const double tau = m.tau(t);
+    const bool moving = t >= m.start && t < m.end;
+    switch (m.kind) {
+      case MotionComponent::Kind::Velocity:
+        c += m.velocity * tau;
+        if (moving) vc += m.velocity;
+        break;
+      case MotionComponent::Kind::Rotation: {
+        const Quat r(Eigen::AngleAxisd(m.angular_velocity * tau, m.axis));
+        c = m.pivot + r * (c - m.pivot);
+        q = r * q;
+        vc = r * vc;
+        w = r * w;
+        if (moving) {
+          const Vec3 wr = m.angular_velocity * m.axis;
+          w += wr;
+          vc += wr.cross(c - m.pivot);
+        }
+        break;
+      }
+      case MotionComponent::Kind::Vibration: {
+        const double arg = 2.0 * kPi * m.frequency * tau + m.phase;
+        c += m.amplitude * (std::sin(arg) - std::sin(m.phase)) * m.direction;
+        if (moving) vc += m.amplitude * 2.0 * kPi * m.frequency * std::cos(arg) * m.direction;
+        break;
+      }
+      case MotionComponent::Kind::Servo:
+        c += m.servo_offset * m.direction;
+        vc += m.servo_velocity * m.direction;
+        break;
+    }
+  }
+  point = c;
+  orientation = q;
+  axis = (q * axis0).normalized();
+  velocity = vc;
+  omega = w;
+}
+
+bool Wall::probe(const Vec3& x, double r, double reach, double& overlap, Vec3& normal) const {
+  const Vec3 p = x - point;
+  switch (shape) {
+    case WallShape::Plane: {
+      const double d = p.dot(axis);
+      if (d - r > reach) return false;
+      overlap = r - d;
+      normal = -axis;
+      return true;
+    }
+    case WallShape::Disc: {
+      const double h = p.dot(axis);
+      Vec3 radial = p - h * axis;
+      const double rho = radial.norm();
+      if (rho > radius) radial *= radius / rho;
+      const Vec3 to_wall = radial - p;  // from the centre of the sphere to the nearest point of the disc
+      const double d = to_wall.norm();
+      if (d - r > reach) return false;
+      overlap = r - d;
+      normal = d > 1e-14 * r ? Vec3(to_wall / d) : Vec3(h >= 0.0 ? -axis : axis);
+      return true;
+    }
+    case WallShape::Cylinder: {
+      const double h = p.dot(axis);
+      if (h < 0.0 || h > height) return false;  // the ends are closed by other walls (plates)
+      const Vec3 radial = p - h * axis;
+      const double rho = radial.norm();
+      const Vec3 out = rho > 1e-14 * radius ? Vec3(radial / rho) : Vec3(axis.unitOrthogonal());
+      const double gap = outer ? (rho - radius) - r : (radius - rho) - r;
+      if (gap > reach) return false;
+      overlap = -gap;
+      normal = outer ? Vec3(-out) : out;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* Wall::shape_name() const {
+  switch (shape) {
+    case WallShape::Plane: return "plane";
+    case WallShape::Disc: return "disc";
+    case WallShape::Cylinder: return "cylinder";
+  }
+  return "?";
+}
+
+}  // namespace pavedem

@@ -1,0 +1,52 @@
+// Rigid walls: an infinite plane (one-sided half-space), a finite disc (two-sided thin plate with a rim), and the
+// inner (or outer) surface of a finite cylinder. A wall's pose at time t comes from its motion (geometry/motion.hpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pavedem/core/types.hpp"
+#include "pavedem/geometry/motion.hpp"
+
+namespace pavedem {
+
+enum class WallShape { Plane, Disc, Cylinder };
+
+struct Wall {
+  std::string name;
+  WallShape shape = WallShape::Plane;
+  int material = 0;
+  // Geometry at t = 0 (world frame).
+  Vec3 point0 = Vec3::Zero();  ///< plane: a point on it; disc: centre; cylinder: centre of the bottom end, m
+  Vec3 axis0 = Vec3::UnitZ();  ///< plane: normal pointing into the particles' side; disc: normal; cylinder: axis
+  double radius = 0.0;         ///< disc, cylinder, m
+  double height = 0.0;         ///< cylinder length along the axis, m
+  bool outer = false;          ///< cylinder: particles outside (true) or inside (false, a mould)
+  double area = 0.0;           ///< loaded area for a pressure servo, m^2 (disc: pi r^2 unless given)
+  WallMotion motion;
+
+  // Current pose (world frame), set by update_pose().
+  Vec3 point = Vec3::Zero();
+  Vec3 axis = Vec3::UnitZ();
+  Quat orientation = Quat::Identity();  ///< rotation from the t = 0 pose
+  Vec3 velocity = Vec3::Zero();         ///< velocity of `point`, m/s
+  Vec3 omega = Vec3::Zero();            ///< angular velocity, rad/s
+
+  // Loads of the current step (what the particles exert on the wall).
+  Vec3 force = Vec3::Zero();   ///< N
+  Vec3 torque = Vec3::Zero();  ///< about `point`, N m
+  double stiffness = 0.0;      ///< sum of the tangent normal stiffness of its contacts, N/m
+  int contacts = 0;
+
+  /// Sets point/axis/velocity/omega for time t.
+  void update_pose(double t);
+  /// Distance from a sphere (centre x, radius r) to this wall. Returns false when the gap exceeds `reach`;
+  /// otherwise `overlap` (> 0 interpenetration) and the unit `normal` from the sphere centre towards the wall.
+  bool probe(const Vec3& x, double r, double reach, double& overlap, Vec3& normal) const;
+  /// Velocity of the wall's material point at world position p.
+  Vec3 velocity_at(const Vec3& p) const { return velocity + omega.cross(p - point); }
+  /// Human-readable shape name ("plane", "disc", "cylinder").
+  const char* shape_name() const;
+};
+
+}  // namespace pavedem

@@ -1,0 +1,204 @@
+#include "pavedem/io/output.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+namespace pavedem::io {
+
+void write_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (fd < 0) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(err)));
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(err)));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp, path, std::strerror(errno)));
+}
+
+CsvWriter::CsvWriter(const std::string& path, const std::string& header) : path_(path) {
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
+  std::setvbuf(f_, nullptr, _IOFBF, 1 << 20);
+  write(header + "\n");
+  flush();
+}
+
+CsvWriter::~CsvWriter() {
+  if (f_) std::fclose(f_);
+}
+
+CsvWriter::CsvWriter(CsvWriter&& o) noexcept : f_(o.f_), path_(std::move(o.path_)) { o.f_ = nullptr; }
+
+CsvWriter& CsvWriter::operator=(CsvWriter&& o) noexcept {
+  if (this != &o) {
+    if (f_) std::fclose(f_);
+    f_ = o.f_;
+    path_ = std::move(o.path_);
+    o.f_ = nullptr;
+  }
+  return *this;
+}
+
+void CsvWriter::write(const std::string& rows) {
+  if (std::fwrite(rows.data(), 1, rows.size(), f_) != rows.size())
+    throw std::runtime_error(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
+}
+
+void CsvWriter::flush() {
+  if (std::fflush(f_) != 0) throw std::runtime_error(fmt::format("cannot write {}: {}", path_, std::strerror(errno)));
+}
+
+namespace {
+
+std::string base64(const void* data, std::size_t n) {
+  static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* p = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((n + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < n; i += 3) {
+    const unsigned v = (p[i] << 16) | (p[i + 1] << 8) | p[i + 2];
+    out += tbl[(v >> 18) & 63];
+    out += tbl[(v >> 12) & 63];
+    out += tbl[(v >> 6) & 63];
+    out += tbl[v & 63];
+  }
+  if (i < n) {
+    unsigned v = p[i] << 16;
+    if (i + 1 < n) v |= p[i + 1] << 8;
+    out += tbl[(v >> 18) & 63];
+    out += tbl[(v >> 12) & 63];
+    out += i + 1 < n ? tbl[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+/// A binary DataArray: base64 of (UInt64 byte count, then the values), as VTK's XML readers expect with
+/// header_type="UInt64".
+template <class T>
+std::string data_array(const char* type, const char* name, int components, const std::vector<T>& values) {
+  const std::uint64_t bytes = values.size() * sizeof(T);
+  std::string raw(sizeof(bytes) + bytes, '\0');
+  std::memcpy(raw.data(), &bytes, sizeof(bytes));
+  if (bytes) std::memcpy(raw.data() + sizeof(bytes), values.data(), bytes);
+  return fmt::format("        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"binary\">{}</DataArray>\n",
+                     type, name, components, base64(raw.data(), raw.size()));
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out(3 * v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int c = 0; c < 3; ++c) out[3 * i + c] = v[i][c];
+  return out;
+}
+
+std::string polydata(std::size_t npoints, const std::string& points, const std::string& point_data,
+                     std::size_t nverts, const std::string& verts, std::size_t npolys, const std::string& polys) {
+  std::string s = "<?xml version=\"1.0\"?>\n";
+  s += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  s += "  <PolyData>\n";
+  s += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
+                   "NumberOfPolys=\"{}\">\n", npoints, nverts, npolys);
+  s += "      <PointData>\n" + point_data + "      </PointData>\n";
+  s += "      <Points>\n" + points + "      </Points>\n";
+  if (nverts) s += "      <Verts>\n" + verts + "      </Verts>\n";
+  if (npolys) s += "      <Polys>\n" + polys + "      </Polys>\n";
+  s += "    </Piece>\n  </PolyData>\n</VTKFile>\n";
+  return s;
+}
+
+}  // namespace
+
+void write_particles_vtp(const std::string& path, const World& world) {
+  const Particles& P = world.particles;
+  const std::size_t n = P.size();
+  std::vector<std::int64_t> conn(n), offs(n);
+  for (std::size_t i = 0; i < n; ++i) conn[i] = static_cast<std::int64_t>(i), offs[i] = static_cast<std::int64_t>(i + 1);
+  std::vector<std::int32_t> mat(P.material.begin(), P.material.end());
+  std::string pd;
+  pd += data_array("Float64", "radius", 1, P.radius);
+  pd += data_array("Int64", "id", 1, P.id);
+  pd += data_array("Float64", "velocity", 3, flatten(P.v));
+  pd += data_array("Float64", "angular_velocity", 3, flatten(P.omega));
+  pd += data_array("Int32", "material", 1, mat);
+  const std::string pts = data_array("Float64", "Points", 3, flatten(P.x));
+  const std::string verts = data_array("Int64", "connectivity", 1, conn) + data_array("Int64", "offsets", 1, offs);
+  write_atomic(path, polydata(n, pts, pd, n, verts, 0, ""));
+}
+
+void write_walls_vtp(const std::string& path, const World& world, double plane_size) {
+  std::vector<Vec3> pts;
+  std::vector<std::int64_t> conn, offs;
+  std::vector<std::int32_t> wall_id;
+  const int seg = 48;
+  for (std::size_t w = 0; w < world.walls.size(); ++w) {
+    const Wall& wall = world.walls[w];
+    const Vec3 a = wall.axis, u = a.unitOrthogonal(), v = a.cross(u);
+    const std::int64_t base = static_cast<std::int64_t>(pts.size());
+    auto tri = [&](std::int64_t p, std::int64_t q, std::int64_t r) {
+      conn.insert(conn.end(), {base + p, base + q, base + r});
+      offs.push_back(static_cast<std::int64_t>(conn.size()));
+    };
+    if (wall.shape == WallShape::Plane) {
+      const double h = 0.5 * plane_size;
+      for (int c = 0; c < 4; ++c)
+        pts.push_back(wall.point + ((c & 1) ? h : -h) * u + ((c & 2) ? h : -h) * v);
+      tri(0, 1, 3);
+      tri(0, 3, 2);
+    } else if (wall.shape == WallShape::Disc) {
+      pts.push_back(wall.point);
+      for (int k = 0; k < seg; ++k) {
+        const double phi = 2.0 * kPi * k / seg;
+        pts.push_back(wall.point + wall.radius * (std::cos(phi) * u + std::sin(phi) * v));
+      }
+      for (int k = 0; k < seg; ++k) tri(0, 1 + k, 1 + (k + 1) % seg);
+    } else {
+      for (int k = 0; k < seg; ++k) {
+        const double phi = 2.0 * kPi * k / seg;
+        const Vec3 r = wall.radius * (std::cos(phi) * u + std::sin(phi) * v);
+        pts.push_back(wall.point + r);
+        pts.push_back(wall.point + r + wall.height * a);
+      }
+      for (int k = 0; k < seg; ++k) {
+        const int k1 = (k + 1) % seg;
+        tri(2 * k, 2 * k1, 2 * k1 + 1);
+        tri(2 * k, 2 * k1 + 1, 2 * k + 1);
+      }
+    }
+    wall_id.resize(pts.size(), static_cast<std::int32_t>(w));
+  }
+  const std::string pd = data_array("Int32", "wall", 1, wall_id);
+  const std::string p = data_array("Float64", "Points", 3, flatten(pts));
+  const std::string polys = data_array("Int64", "connectivity", 1, conn) + data_array("Int64", "offsets", 1, offs);
+  write_atomic(path, polydata(pts.size(), p, pd, 0, "", offs.size(), polys));
+}
+
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {
+  std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  for (const auto& [t, file] : entries)
+    s += fmt::format("    <DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, file);
+  s += "  </Collection>\n</VTKFile>\n";
+  write_atomic(path, s);
+}
+
+}  // namespace pavedem::io

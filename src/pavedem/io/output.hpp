@@ -1,0 +1,41 @@
+// Output files of a run folder: CSV series (appended, flushed at every sample), VTK PolyData snapshots with a .pvd
+// series, and JSON written atomically (temporary file, fsync, rename).
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "pavedem/world/world.hpp"
+
+namespace pavedem::io {
+
+/// Writes `text` to `path` atomically: a reader sees the old file or the new one, never half of one.
+void write_atomic(const std::string& path, const std::string& text);
+
+class CsvWriter {
+ public:
+  CsvWriter() = default;
+  CsvWriter(const std::string& path, const std::string& header);
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+  CsvWriter(CsvWriter&& o) noexcept;
+  CsvWriter& operator=(CsvWriter&& o) noexcept;
+  bool is_open() const { return f_ != nullptr; }
+  void write(const std::string& rows);
+  void flush();
+
+ private:
+  std::FILE* f_ = nullptr;
+  std::string path_;
+};
+
+/// One VTK XML PolyData file of the particles: points with radius, id, velocity, angular velocity, material.
+void write_particles_vtp(const std::string& path, const World& world);
+/// One VTK XML PolyData file of the walls as triangles (planes as a square patch of side `plane_size`).
+void write_walls_vtp(const std::string& path, const World& world, double plane_size);
+/// A ParaView collection listing (time, file) pairs.
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries);
+
+}  // namespace pavedem::io

@@ -1,0 +1,517 @@
+#include "pavedem/io/scene.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "pavedem/contact/registry.hpp"
+#include "pavedem/io/section.hpp"
+#include "pavedem/scenario/fill.hpp"
+
+namespace pavedem::io {
+
+std::size_t Scene::steps() const { return static_cast<std::size_t>(std::ceil(duration / dt - 1e-9)); }
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// ---- --set overrides ------------------------------------------------------------------------------------------
+
+void apply_override(toml::table& root, const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(fmt::format("--set '{}': expected key=value, e.g. simulation.duration=0.5", spec));
+  const std::string path = spec.substr(0, eq), text = spec.substr(eq + 1);
+  toml::node_view<toml::node> value;
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + text);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", text}};  // not a TOML value: take it as a string
+  }
+  // Walk "a.b[2].c", creating tables for missing plain segments.
+  toml::table* t = &root;
+  std::stringstream ss(path);
+  std::string seg;
+  std::vector<std::string> segs;
+  while (std::getline(ss, seg, '.')) segs.push_back(seg);
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    std::string name = segs[s];
+    std::optional<std::size_t> index;
+    if (auto b = name.find('['); b != std::string::npos) {
+      const auto e = name.find(']', b);
+      if (e == std::string::npos) throw InputError(fmt::format("--set '{}': unclosed '[' in the key", spec));
+      try {
+        index = std::stoul(name.substr(b + 1, e - b - 1));
+      } catch (...) {
+        throw InputError(fmt::format("--set '{}': '{}' is not an index", spec, name.substr(b + 1, e - b - 1)));
+      }
+      name = name.substr(0, b);
+    }
+    const bool last = s + 1 == segs.size();
+    if (last && !index) {
+      t->insert_or_assign(name, *parsed.get("v"));
+      return;
+    }
+    toml::node* n = t->get(name);
+    if (index) {
+      toml::array* a = n ? n->as_array() : nullptr;
+      if (!a || *index >= a->size())
+        throw InputError(fmt::format("--set '{}': the scene has no {}[{}]", spec, name, *index));
+      if (last) {
+        a->replace(a->begin() + static_cast<std::ptrdiff_t>(*index), *parsed.get("v"));
+        return;
+      }
+      t = a->get(*index)->as_table();
+      if (!t) throw InputError(fmt::format("--set '{}': {}[{}] is not a table", spec, name, *index));
+    } else {
+      if (!n) {
+        t->insert(name, toml::table{});
+        n = t->get(name);
+      }
+      if (n->is_array_of_tables() && n->as_array()->size() == 1) n = n->as_array()->get(0);
+      t = n->as_table();
+      if (!t) throw InputError(fmt::format("--set '{}': '{}' is not a table (give an index, e.g. {}[0])", spec, name, name));
+    }
+  }
+}
+
+// ---- sections ---------------------------------------------------------------------------------------------------
+
+std::vector<Section> array_sections(const toml::table& root, const std::string& key, Diagnostics& diag) {
+  Section top(&root, "", diag);
+  return top.subs(key);
+}
+
+int material_ref(Section& s, const std::string& key, const World& world, bool required = true) {
+  auto name = s.string(key);
+  if (!name) {
+    if (required && !s.has(key)) s.error(key, "missing; expected the name of a [[material]]");
+    return -1;
+  }
+  const int m = world.material_index(*name);
+  if (m < 0) {
+    std::vector<std::string> names;
+    for (const auto& mat : world.materials) names.push_back(mat.name);
+    const std::string hint = nearest(*name, names);
+    s.error(key, fmt::format("no [[material]] named \"{}\"{}", *name,
+                             hint.empty() ? "" : fmt::format(" (did you mean \"{}\"?)", hint)));
+  }
+  return m;
+}
+
+Vec3 unit(Section& s, const std::string& key, const Vec3& fallback) {
+  auto v = s.vec3(key);
+  if (!v) return fallback;
+  if (v->norm() < 1e-300) {
+    s.error(key, "must not be the zero vector");
+    return fallback;
+  }
+  return v->normalized();
+}
+
+void read_motion(Section& m, Wall& wall, double duration) {
+  (void)duration;
+  MotionComponent c;
+  auto type = m.choice("type", {"velocity", "rotation", "vibration", "servo"});
+  if (!type) {
+    if (!m.has("type")) m.error("type", "missing; expected \"velocity\", \"rotation\", \"vibration\" or \"servo\"");
+    m.finish();
+    return;
+  }
+  c.start = m.number("start", 0.0, Range::non_negative());
+  c.end = m.number("end", std::numeric_limits<double>::infinity(), Range::non_negative());
+  if (c.end < c.start) m.error("end", "must not be before start");
+  const Vec3 natural = wall.axis0;
+  if (*type == "velocity") {
+    c.kind = MotionComponent::Kind::Velocity;
+    c.velocity = m.vec3("velocity").value_or(Vec3::Zero());
+    if (!m.has("velocity")) m.error("velocity", "missing; expected [vx, vy, vz] in m/s");
+  } else if (*type == "rotation") {
+    c.kind = MotionComponent::Kind::Rotation;
+    c.pivot = m.vec3("pivot").value_or(wall.point0);
+    c.axis = unit(m, "axis", Vec3::UnitZ());
+    auto w = m.number("angular_velocity");
+    auto rpm = m.number("rpm");
+    if (w && rpm) m.error("rpm", "give angular_velocity (rad/s) or rpm, not both");
+    if (!w && !rpm) m.error("angular_velocity", "missing; expected rad/s (or give rpm)");
+    c.angular_velocity = w ? *w : (rpm ? *rpm * 2.0 * kPi / 60.0 : 0.0);
+  } else if (*type == "vibration") {
+    c.kind = MotionComponent::Kind::Vibration;
+    c.amplitude = m.required_number("amplitude", Range::non_negative());
+    c.frequency = m.required_number("frequency", Range::non_negative());
+    c.phase = m.number("phase", 0.0);
+    c.direction = unit(m, "direction", natural);
+  } else {
+    c.kind = MotionComponent::Kind::Servo;
+    auto f = m.number("force", Range::non_negative());
+    auto p = m.number("pressure", Range::non_negative());
+    if (f && p) m.error("pressure", "give force (N) or pressure (Pa), not both");
+    if (!f && !p && !m.has("force") && !m.has("pressure")) m.error("force", "missing; give force (N) or pressure (Pa)");
+    if (p) {
+      if (wall.area <= 0.0) m.error("pressure", "the wall has no area: give the wall an `area` (m^2)");
+      c.target_force = *p * wall.area;
+    } else if (f) {
+      c.target_force = *f;
+    }
+    c.direction = unit(m, "direction", natural);
+    c.gain = m.number("gain", 0.0, Range::non_negative());
+    c.alpha = m.number("alpha", 0.5, Range::left_open(0.0, 1.0));
+    c.max_velocity = m.number("max_velocity", 1.0, Range::positive());
+    c.ramp = m.number("ramp", 0.0, Range::non_negative());
+  }
+  m.finish();
+  wall.motion.components.push_back(c);
+}
+
+void read_wall(Section& s, std::size_t index, World& world, double duration) {
+  Wall w;
+  w.name = s.string("name").value_or(std::to_string(index));
+  auto kind = s.choice("kind", {"plane", "disc", "cylinder"});
+  if (!kind && !s.has("kind")) s.error("kind", "missing; expected \"plane\", \"disc\" or \"cylinder\"");
+  w.material = material_ref(s, "material", world);
+  w.point0 = s.vec3("point").value_or(Vec3::Zero());
+  if (!s.has("point")) s.error("point", "missing; expected [x, y, z] in m");
+  if (kind && *kind == "cylinder") {
+    w.shape = WallShape::Cylinder;
+    w.axis0 = unit(s, "axis", Vec3::UnitZ());
+    w.radius = s.required_number("radius", Range::positive());
+    w.height = s.required_number("height", Range::positive());
+    auto side = s.choice("side", {"inner", "outer"});
+    w.outer = side && *side == "outer";
+    w.area = s.number("area", kPi * w.radius * w.radius, Range::positive());
+  } else {
+    w.shape = kind && *kind == "disc" ? WallShape::Disc : WallShape::Plane;
+    w.axis0 = unit(s, "normal", Vec3::UnitZ());
+    if (!s.has("normal")) s.error("normal", "missing; expected [nx, ny, nz]");
+    if (w.shape == WallShape::Disc) {
+      w.radius = s.required_number("radius", Range::positive());
+      w.area = s.number("area", kPi * w.radius * w.radius, Range::positive());
+    } else {
+      w.area = s.number("area", 0.0, Range::positive());
+    }
+  }
+  w.point = w.point0;
+  w.axis = w.axis0;
+  for (Section& m : s.subs("motion")) read_motion(m, w, duration);
+  s.finish();
+  world.walls.push_back(std::move(w));
+}
+
+std::optional<RadiusDistribution> read_radius(Section& s) {
+  RadiusDistribution d;
+  if (!s.has("radius")) {
+    s.error("radius", "missing; expected a number (m) or { distribution = \"uniform\" | \"discrete\", ... }");
+    return std::nullopt;
+  }
+  if (s.table()->get("radius")->is_table()) {
+    Section r = *s.sub("radius");
+    auto dist = r.choice("distribution", {"uniform", "discrete"});
+    if (!dist) {
+      if (!r.has("distribution")) r.error("distribution", "missing; expected \"uniform\" or \"discrete\"");
+      r.finish();
+      return std::nullopt;
+    }
+    if (*dist == "uniform") {
+      d.kind = RadiusDistribution::Kind::Uniform;
+      d.min = r.required_number("min", Range::positive());
+      d.max = r.required_number("max", Range::positive());
+      if (d.max < d.min) r.error("max", "must not be below min");
+    } else {
+      d.kind = RadiusDistribution::Kind::Discrete;
+      d.values = r.numbers("values", Range::positive()).value_or(std::vector<double>{});
+      d.fractions = r.numbers("fractions", Range::non_negative()).value_or(std::vector<double>{});
+      auto by = r.choice("by", {"number", "volume"});
+      d.by_volume = by && *by == "volume";
+      if (d.values.empty()) r.error("values", "missing or empty; expected radii in m");
+      if (d.fractions.size() != d.values.size()) r.error("fractions", "must have one entry per value");
+      else if (std::accumulate(d.fractions.begin(), d.fractions.end(), 0.0) <= 0.0)
+        r.error("fractions", "must not all be zero");
+    }
+    r.finish();
+    return d;
+  }
+  d.kind = RadiusDistribution::Kind::Constant;
+  auto v = s.number("radius", Range::positive());
+  if (!v) return std::nullopt;
+  d.value = *v;
+  return d;
+}
+
+void read_fill(Section& s, std::size_t index, World& world, std::uint64_t seed, bool can_place) {
+  FillRegion region;
+  auto kind = s.choice("region", {"box", "cylinder"});
+  if (!kind && !s.has("region")) s.error("region", "missing; expected \"box\" or \"cylinder\"");
+  if (kind && *kind == "cylinder") {
+    region.kind = FillRegion::Kind::Cylinder;
+    region.point = s.vec3("point").value_or(Vec3::Zero());
+    if (!s.has("point")) s.error("point", "missing; expected the centre of the bottom end [x, y, z]");
+    region.axis = unit(s, "axis", Vec3::UnitZ());
+    region.radius = s.required_number("radius", Range::positive());
+    region.height = s.required_number("height", Range::positive());
+  } else {
+    region.min = s.vec3("min").value_or(Vec3::Zero());
+    region.max = s.vec3("max").value_or(Vec3::Zero());
+    if (!s.has("min")) s.error("min", "missing; expected the low corner [x, y, z]");
+    if (!s.has("max")) s.error("max", "missing; expected the high corner [x, y, z]");
+    if (s.has("min") && s.has("max") && (region.max - region.min).minCoeff() <= 0.0)
+      s.error("max", "must be above min in every coordinate");
+  }
+  auto count = s.integer("count", Range::closed(1, 1e8));
+  if (!count && !s.has("count")) s.error("count", "missing; expected the number of spheres");
+  const int mat = material_ref(s, "material", world);
+  auto dist = read_radius(s);
+  const Vec3 vel = s.vec3("velocity").value_or(Vec3::Zero());
+  const auto attempts = s.integer("max_attempts", Range::closed(1, 1e9)).value_or(20000);
+  s.finish();
+  if (!count || mat < 0 || !dist || !can_place || !s.diagnostics().empty()) return;
+  // A stream of its own per fill, so that adding a fill does not change the others.
+  Rng rng(seed * 0x9E3779B97F4A7C15ull + index + 1);
+  const std::vector<double> radii = dist->draw(static_cast<std::size_t>(*count), rng);
+  const std::vector<Vec3> pos =
+      random_fill(region, radii, world.particles.x, world.particles.radius, rng, static_cast<std::size_t>(attempts));
+  if (pos.size() < radii.size()) {
+    double vol = 0.0;
+    for (double r : radii) vol += 4.0 / 3.0 * kPi * r * r * r;
+    s.error("count", fmt::format("could place only {} of {} spheres in the region (they would fill {:.1f} % of its "
+                                 "volume; random placement jams near 30-38 %): enlarge the region or lower count",
+                                 pos.size(), radii.size(), 100.0 * vol / region.volume()));
+    return;
+  }
+  for (std::size_t k = 0; k < pos.size(); ++k)
+    world.particles.add_sphere(pos[k], radii[k], world.materials[mat].density, mat, vel);
+}
+
+void read_sphere_file(Section& s, World& world, const fs::path& base) {
+  auto path = s.string("path");
+  if (!path && !s.has("path")) s.error("path", "missing; expected a text file of x y z [radius] lines (m)");
+  const int mat = material_ref(s, "material", world);
+  auto radius = s.number("radius", Range::positive());
+  const Vec3 vel = s.vec3("velocity").value_or(Vec3::Zero());
+  s.finish();
+  if (!path || mat < 0) return;
+  const fs::path full = fs::path(*path).is_absolute() ? fs::path(*path) : base / *path;
+  std::ifstream in(full);
+  if (!in) {
+    s.error("path", fmt::format("cannot open \"{}\"", full.string()));
+    return;
+  }
+  std::string line;
+  int lineno = 0, bad = 0;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (auto h = line.find('#'); h != std::string::npos) line.resize(h);
+    std::istringstream ls(line);
+    std::vector<double> vals;
+    std::string tok;
+    bool ok = true;
+    while (ls >> tok) {
+      char* end = nullptr;
+      const double v = std::strtod(tok.c_str(), &end);
+      if (end == tok.c_str() || *end != '\0' || !std::isfinite(v)) ok = false;
+      vals.push_back(v);
+    }
+    if (vals.empty() && ok) continue;
+    std::string problem;
+    if (!ok) problem = "a value is not a finite number";
+    else if (vals.size() != 3 && vals.size() != 4) problem = fmt::format("expected 3 or 4 numbers, got {}", vals.size());
+    else if (vals.size() == 3 && !radius) problem = "no radius on the line and no `radius` key in the scene";
+    else if (vals.size() == 4 && vals[3] <= 0.0) problem = "radius must be positive";
+    if (!problem.empty()) {
+      if (++bad <= 10) s.diagnostics().error(0, "", fmt::format("{}:{}: {}", full.string(), lineno, problem));
+      continue;
+    }
+    world.particles.add_sphere(Vec3(vals[0], vals[1], vals[2]), vals.size() == 4 ? vals[3] : *radius,
+                               world.materials[mat].density, mat, vel);
+  }
+  if (bad > 10) s.diagnostics().error(0, "", fmt::format("{}: {} bad lines in all", full.string(), bad));
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  Scene scene;
+  scene.file = path;
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ifstream probe(path);
+    if (!probe) throw InputError(fmt::format("{}: cannot open the scene file", path));
+    throw InputError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
+  }
+  for (const auto& o : overrides) apply_override(root, o);
+
+  Diagnostics diag(path);
+  Section top(&root, "", diag, 1);
+  World& world = scene.world;
+
+  // [simulation]
+  {
+    auto sec = top.sub("simulation");
+    Section s = sec ? *sec : Section(nullptr, "simulation", diag, 1);
+    if (!sec) diag.error(1, "simulation", "missing [simulation] table (duration is required)");
+    scene.duration = s.required_number("duration", Range::positive());
+    if (s.has("dt") && s.table()->get("dt")->is_string()) {
+      auto v = s.choice("dt", {"auto"});
+      scene.dt_auto = true;
+      (void)v;
+    } else if (auto dt = s.number("dt", Range::positive())) {
+      scene.dt_auto = false;
+      scene.dt = *dt;
+    }
+    scene.dt_safety = s.number("dt_safety", 0.2, Range::left_open(0.0, 1.0));
+    world.settings.gravity = s.vec3("gravity").value_or(Vec3(0.0, 0.0, -9.81));
+    scene.seed = static_cast<std::uint64_t>(s.integer("seed", Range::closed(0, 9.2e18)).value_or(1));
+    world.settings.local_damping = s.number("local_damping", 0.0, {0.0, 1.0, false, true});
+    world.settings.viscous_damping = s.number("viscous_damping", 0.0, Range::non_negative());
+    world.settings.skin = s.number("skin", 0.0, Range::positive());
+    auto nb = s.choice("neighbor", {"cells", "brute"});
+    world.settings.neighbor = nb && *nb == "brute" ? NeighborMethod::Brute : NeighborMethod::Cells;
+    s.finish();
+  }
+  // [output]
+  {
+    auto sec = top.sub("output");
+    Section s = sec ? *sec : Section(nullptr, "output", diag, 1);
+    const double dflt = std::isfinite(scene.duration) ? scene.duration / 100.0 : 0.0;
+    scene.output.every = s.number("every", dflt, Range::positive());
+    scene.output.vtk_every = s.number("vtk_every", 0.0, Range::non_negative());
+    scene.output.particles = s.boolean("particles").value_or(true);
+    scene.output.progress = s.boolean("progress");
+    if (s.has("particle_ids")) {
+      if (auto ids = s.numbers("particle_ids", Range::non_negative()))
+        for (double v : *ids) {
+          if (v != std::floor(v)) {
+            s.error("particle_ids", "ids are whole numbers");
+            break;
+          }
+          scene.output.particle_ids.push_back(static_cast<std::int64_t>(v));
+        }
+    }
+    s.finish();
+  }
+  // [[material]]
+  for (Section& s : top.subs("material")) {
+    Material m;
+    auto name = s.string("name");
+    if (!name && !s.has("name")) s.error("name", "missing; every material needs a name");
+    m.name = name.value_or("");
+    if (!m.name.empty() && world.material_index(m.name) >= 0)
+      s.error("name", fmt::format("a material named \"{}\" is already defined", m.name));
+    m.density = s.required_number("density", Range::positive());
+    m.youngs_modulus = s.required_number("youngs_modulus", Range::positive());
+    m.poisson_ratio = s.required_number("poisson_ratio", Range::open(-1.0, 0.5));
+    s.finish();
+    world.materials.push_back(m);
+  }
+  world.interactions.resize(static_cast<int>(world.materials.size()));
+  // [[interaction]]
+  for (Section& s : top.subs("interaction")) {
+    auto names = s.strings("materials");
+    int a = -1, b = -1;
+    if (!names) {
+      if (!s.has("materials")) s.error("materials", "missing; expected [\"material_a\", \"material_b\"]");
+    } else if (names->size() != 2) {
+      s.error("materials", "expected two material names");
+    } else {
+      a = world.material_index((*names)[0]);
+      b = world.material_index((*names)[1]);
+      for (int k = 0; k < 2; ++k)
+        if ((k ? b : a) < 0) s.error("materials", fmt::format("no [[material]] named \"{}\"", (*names)[k]));
+    }
+    auto model = s.choice("model", contact_law_names());
+    if (!model && !s.has("model")) s.error("model", "missing; expected one of the contact laws, e.g. \"hertz_mindlin\"");
+    if (a >= 0 && b >= 0 && world.interactions.index(a, b) >= 0)
+      s.error("materials", fmt::format("the pair \"{}\" - \"{}\" already has an interaction", (*names)[0], (*names)[1]));
+    if (model) {
+      for (const LawEntry& e : contact_laws())
+        if (e.name == *model) {
+          const Material dummy{"", 1.0, 1.0, 0.0};
+          auto law = e.make(s, a >= 0 ? world.materials[a] : dummy, b >= 0 ? world.materials[b] : dummy);
+          if (a >= 0 && b >= 0 && world.interactions.index(a, b) < 0) world.interactions.set(a, b, std::move(law));
+        }
+      s.finish();  // with a valid model only: otherwise its keys cannot be judged
+    }
+  }
+  // [[sphere]]
+  for (Section& s : top.subs("sphere")) {
+    const int mat = material_ref(s, "material", world);
+    const double r = s.required_number("radius", Range::positive());
+    auto pos = s.vec3("position");
+    if (!pos && !s.has("position")) s.error("position", "missing; expected [x, y, z] in m");
+    const Vec3 v = s.vec3("velocity").value_or(Vec3::Zero());
+    const Vec3 w = s.vec3("angular_velocity").value_or(Vec3::Zero());
+    s.finish();
+    if (mat >= 0 && pos && std::isfinite(r)) world.particles.add_sphere(*pos, r, world.materials[mat].density, mat, v, w);
+  }
+  // [[spheres_from_file]]
+  const fs::path base = fs::path(path).parent_path();
+  for (Section& s : top.subs("spheres_from_file")) read_sphere_file(s, world, base);
+  // [[wall]]
+  {
+    auto walls = top.subs("wall");
+    for (std::size_t k = 0; k < walls.size(); ++k) read_wall(walls[k], k, world, scene.duration);
+  }
+  // [[fill]] last: it avoids every sphere placed before it. Placement is skipped once anything is wrong.
+  {
+    auto fills = top.subs("fill");
+    for (std::size_t k = 0; k < fills.size(); ++k) read_fill(fills[k], k, world, scene.seed, diag.empty());
+  }
+  top.finish();
+  diag.throw_if_any();
+
+  // Whole-scene checks.
+  if (world.particles.size() == 0)
+    diag.error(0, "", "the scene has no particles: add [[sphere]], [[spheres_from_file]] or [[fill]]");
+  for (const std::string& m : world.missing_interactions())
+    diag.error(0, "interaction", fmt::format("no [[interaction]] for {}", m));
+  for (std::int64_t id : scene.output.particle_ids)
+    if (id >= static_cast<std::int64_t>(world.particles.size()))
+      diag.error(0, "output.particle_ids", fmt::format("no particle with id {} (the scene has {})", id, world.particles.size()));
+  diag.throw_if_any();
+
+  scene.dt_critical = world.critical_time_step();
+  if (scene.dt_auto) {
+    scene.dt = scene.dt_safety * scene.dt_critical;
+  } else if (scene.dt > scene.dt_critical) {
+    diag.error(0, "simulation.dt",
+               fmt::format("{:.6g} s is above the critical time step {:.6g} s of this scene (Rayleigh time or "
+                           "sqrt(m/k) of the smallest particle); use dt = \"auto\" or at most {:.6g} s",
+                           scene.dt, scene.dt_critical, scene.dt_safety * scene.dt_critical));
+  }
+  diag.throw_if_any();
+  return scene;
+}
+
+std::string describe(const Scene& s) {
+  const World& w = s.world;
+  std::string out = fmt::format("scene {}\n", s.file);
+  double rmin = 1e300, rmax = 0.0;
+  for (double r : w.particles.radius) rmin = std::min(rmin, r), rmax = std::max(rmax, r);
+  out += fmt::format("  particles   {} (radius {:.4g} - {:.4g} m)\n", w.particles.size(), rmin, rmax);
+  for (const auto& m : w.materials)
+    out += fmt::format("  material    {}: density {} kg/m3, E {:.4g} Pa, nu {}\n", m.name, m.density, m.youngs_modulus,
+                       m.poisson_ratio);
+  for (int a = 0; a < w.interactions.materials(); ++a)
+    for (int b = a; b < w.interactions.materials(); ++b)
+      if (const ContactLaw* law = w.interactions.get(a, b))
+        out += fmt::format("  interaction {} - {}: {}\n", w.materials[a].name, w.materials[b].name, law->name());
+  for (const auto& wall : w.walls)
+    out += fmt::format("  wall        {}: {} of material {}, {} motion component(s)\n", wall.name, wall.shape_name(),
+                       w.materials[wall.material].name, wall.motion.components.size());
+  out += fmt::format("  time step   {:.6g} s ({}; critical {:.6g} s)\n", s.dt,
+                     s.dt_auto ? fmt::format("auto, {} x critical", s.dt_safety) : "fixed", s.dt_critical);
+  out += fmt::format("  duration    {} s = {} steps\n", s.duration, s.steps());
+  out += fmt::format("  output      every {} s{}\n", s.output.every,
+                     s.output.vtk_every > 0 ? fmt::format(", VTK every {} s", s.output.vtk_every) : "");
+  return out;
+}
+
+}  // namespace pavedem::io

@@ -1,0 +1,41 @@
+// Scene files (TOML): every key documented in docs/config.md. load_scene() reads, checks and builds the world;
+// all input errors of a file are reported together, each with file, line and key.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pavedem/world/world.hpp"
+
+namespace pavedem::io {
+
+struct OutputSettings {
+  double every = 0.0;                      ///< s between CSV samples
+  double vtk_every = 0.0;                  ///< s between VTK snapshots, 0 = none
+  std::vector<std::int64_t> particle_ids;  ///< ids written to particles.csv; empty = all
+  bool particles = true;                   ///< write particles.csv at all
+  std::optional<bool> progress;            ///< progress line on stderr; default: when stderr is a terminal
+};
+
+struct Scene {
+  std::string file;
+  double duration = 0.0;       ///< s
+  bool dt_auto = true;
+  double dt = 0.0;             ///< s, the step that will be used
+  double dt_critical = 0.0;    ///< s
+  double dt_safety = 0.2;
+  std::uint64_t seed = 1;
+  OutputSettings output;
+  World world;
+  std::size_t steps() const;
+};
+
+/// Reads `path`, applies `--set key=value` overrides, checks everything and builds the world.
+/// Throws InputError with every problem found.
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// A human-readable description of what would run (`pavedem check`).
+std::string describe(const Scene& scene);
+
+}  // namespace pavedem::io

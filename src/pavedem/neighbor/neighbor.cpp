@@ -1,0 +1,131 @@
+#include "pavedem/neighbor/neighbor.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pavedem {
+
+void NeighborSearch::particle_pairs(NeighborMethod method, const std::vector<Vec3>& x, const std::vector<double>& r,
+                                    double extra, std::vector<PairKey>& out) {
+  out.clear();
+  if (x.size() < 2) return;
+  if (method == NeighborMethod::Brute)
+    brute(x, r, extra, out);
+  else
+    cells(x, r, extra, out);
+}
+
+void NeighborSearch::brute(const std::vector<Vec3>& x, const std::vector<double>& r, double extra,
+                           std::vector<PairKey>& out) {
+  const std::size_t n = x.size();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double c = r[i] + r[j] + extra;
+      if ((x[j] - x[i]).squaredNorm() < c * c) out.push_back(pair_key(i, j));
+    }
+}
+
+void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>& r, double extra,
+                           std::vector<PairKey>& out) {
+  const std::size_t n = x.size();
+  // Bounding box of all particle boxes, and the mean diameter that sets the cell size.
+  Vec3 bmin = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 bmax = -bmin;
+  double rsum = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = r[i] + 0.5 * extra;
+    bmin = bmin.cwiseMin(x[i] - Vec3::Constant(e));
+    bmax = bmax.cwiseMax(x[i] + Vec3::Constant(e));
+    rsum += r[i];
+  }
+  const Vec3 span = (bmax - bmin).cwiseMax(Vec3::Constant(1e-12));
+  h_ = 2.0 * rsum / static_cast<double>(n) + extra;
+  // Keep the grid no larger than a few cells per particle (sparse clouds, particles far away).
+  const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
+  while ((std::floor(span.x() / h_) + 1) * (std::floor(span.y() / h_) + 1) * (std::floor(span.z() / h_) + 1) >
+         max_cells)
+    h_ *= 1.26;
+  const std::int32_t nx = static_cast<std::int32_t>(span.x() / h_) + 1;
+  const std::int32_t ny = static_cast<std::int32_t>(span.y() / h_) + 1;
+  const std::int32_t nz = static_cast<std::int32_t>(span.z() / h_) + 1;
+  const std::size_t ncell = static_cast<std::size_t>(nx) * ny * nz;
+  const double inv_h = 1.0 / h_;
+  auto clampi = [](std::int32_t v, std::int32_t hi) { return std::min(std::max(v, 0), hi - 1); };
+
+  lo_.resize(3 * n);
+  hi_.resize(3 * n);
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = r[i] + 0.5 * extra;
+    const Vec3 a = (x[i] - Vec3::Constant(e) - bmin) * inv_h;
+    const Vec3 b = (x[i] + Vec3::Constant(e) - bmin) * inv_h;
+    const std::int32_t dims[3] = {nx, ny, nz};
+    for (int k = 0; k < 3; ++k) {
+      lo_[3 * i + k] = clampi(static_cast<std::int32_t>(std::floor(a[k])), dims[k]);
+      hi_[3 * i + k] = clampi(static_cast<std::int32_t>(std::floor(b[k])), dims[k]);
+    }
+    for (std::int32_t cz = lo_[3 * i + 2]; cz <= hi_[3 * i + 2]; ++cz)
+      for (std::int32_t cy = lo_[3 * i + 1]; cy <= hi_[3 * i + 1]; ++cy)
+        for (std::int32_t cx = lo_[3 * i]; cx <= hi_[3 * i]; ++cx)
+          ++cell_start_[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(cell_start_[ncell]);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::int32_t cz = lo_[3 * i + 2]; cz <= hi_[3 * i + 2]; ++cz)
+        for (std::int32_t cy = lo_[3 * i + 1]; cy <= hi_[3 * i + 1]; ++cy)
+          for (std::int32_t cx = lo_[3 * i]; cx <= hi_[3 * i]; ++cx)
+            cell_items_[fill[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Each particle i scans the cells of its own box for partners j > i. A pair is accepted only in the cell that
+  // holds the low corner of the intersection of the two boxes, so it is found exactly once. Static scheduling
+  // gives every thread a contiguous, ordered block of i; the blocks are concatenated in order.
+  const int nthreads = omp_get_max_threads();
+  thread_out_.resize(nthreads);
+  for (auto& t : thread_out_) t.clear();
+#pragma omp parallel num_threads(nthreads)
+  {
+    std::vector<PairKey>& local = thread_out_[omp_get_thread_num()];
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t first = local.size();
+      const std::int32_t* li = &lo_[3 * i];
+      for (std::int32_t cz = li[2]; cz <= hi_[3 * i + 2]; ++cz)
+        for (std::int32_t cy = li[1]; cy <= hi_[3 * i + 1]; ++cy)
+          for (std::int32_t cx = li[0]; cx <= hi_[3 * i]; ++cx) {
+            const std::size_t c = (static_cast<std::size_t>(cz) * ny + cy) * nx + cx;
+            for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
+              const std::uint32_t j = cell_items_[s];
+              if (j <= i) continue;
+              const std::int32_t* lj = &lo_[3 * j];
+              if (std::max(li[0], lj[0]) != cx || std::max(li[1], lj[1]) != cy || std::max(li[2], lj[2]) != cz)
+                continue;
+              const double cut = r[i] + r[j] + extra;
+              if ((x[j] - x[i]).squaredNorm() < cut * cut) local.push_back(pair_key(i, j));
+            }
+          }
+      std::sort(local.begin() + first, local.end());
+    }
+  }
+  std::size_t total = 0;
+  for (const auto& t : thread_out_) total += t.size();
+  out.reserve(total);
+  for (const auto& t : thread_out_) out.insert(out.end(), t.begin(), t.end());
+}
+
+void NeighborSearch::wall_pairs(const std::vector<Vec3>& x, const std::vector<double>& r,
+                                const std::vector<Wall>& walls, double extra, std::vector<PairKey>& out) {
+  out.clear();
+  double overlap;
+  Vec3 normal;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t w = 0; w < walls.size(); ++w)
+      if (walls[w].probe(x[i], r[i], extra, overlap, normal)) out.push_back(pair_key(i, w));
+}
+
+}  // namespace pavedem

@@ -1,0 +1,59 @@
+#include "pavedem/world/contacts.hpp"
+
+#include <algorithm>
+
+namespace pavedem {
+
+void InteractionTable::resize(int materials) {
+  n_ = materials;
+  table_.assign(static_cast<std::size_t>(n_) * n_, -1);
+}
+
+void InteractionTable::set(int a, int b, std::unique_ptr<ContactLaw> law) {
+  laws_.push_back(std::move(law));
+  const int k = static_cast<int>(laws_.size()) - 1;
+  table_[static_cast<std::size_t>(a) * n_ + b] = k;
+  table_[static_cast<std::size_t>(b) * n_ + a] = k;
+}
+
+int InteractionTable::max_history() const {
+  int h = 0;
+  for (const auto& l : laws_) h = std::max(h, l->history_size());
+  return h;
+}
+
+double InteractionTable::max_reach() const {
+  double r = 0.0;
+  for (const auto& l : laws_) r = std::max(r, l->reach());
+  return r;
+}
+
+void ContactSet::adopt(const std::vector<PairKey>& keys) {
+  std::swap(old_i_, i);
+  std::swap(old_j_, j);
+  std::swap(old_history_, history);
+  const std::size_t n = keys.size();
+  i.resize(n);
+  j.resize(n);
+  history.assign(n * stride, 0.0);
+  std::size_t o = 0;
+  const std::size_t no = old_i_.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    i[k] = key_first(keys[k]);
+    j[k] = key_second(keys[k]);
+    // Both lists are sorted by (i, j): advance the old one to this key.
+    while (o < no && pair_key(old_i_[o], old_j_[o]) < keys[k]) ++o;
+    if (o < no && old_i_[o] == i[k] && old_j_[o] == j[k] && stride > 0)
+      std::copy_n(&old_history_[o * stride], stride, &history[k * stride]);
+  }
+  law.resize(n);
+  force.assign(n, Vec3::Zero());
+  torque_i.assign(n, Vec3::Zero());
+  torque_j.assign(n, Vec3::Zero());
+  normal_force.assign(n, 0.0);
+  stiffness.assign(n, 0.0);
+  energy.assign(n, 0.0);
+  active.assign(n, 0);
+}
+
+}  // namespace pavedem

@@ -1,0 +1,378 @@
+#include "pavedem/world/world.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pavedem {
+
+int World::material_index(const std::string& name) const {
+  for (std::size_t k = 0; k < materials.size(); ++k)
+    if (materials[k].name == name) return static_cast<int>(k);
+  return -1;
+}
+
+namespace {
+/// Smallest radius and mass of the particles of each material (infinite when none).
+void smallest_per_material(const Particles& p, int nmat, std::vector<double>& rmin, std::vector<double>& mmin) {
+  rmin.assign(nmat, std::numeric_limits<double>::infinity());
+  mmin.assign(nmat, std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    rmin[p.material[i]] = std::min(rmin[p.material[i]], p.radius[i]);
+    mmin[p.material[i]] = std::min(mmin[p.material[i]], p.mass[i]);
+  }
+}
+}  // namespace
+
+std::vector<std::string> World::missing_interactions() const {
+  std::vector<std::string> out;
+  const int nm = static_cast<int>(materials.size());
+  std::vector<double> rmin, mmin;
+  smallest_per_material(particles, nm, rmin, mmin);
+  for (int a = 0; a < nm; ++a) {
+    if (std::isinf(rmin[a])) continue;
+    for (int b = a; b < nm; ++b)
+      if (!std::isinf(rmin[b]) && !interactions.get(a, b))
+        out.push_back(fmt::format("particles \"{}\" - particles \"{}\"", materials[a].name, materials[b].name));
+    for (const Wall& w : walls)
+      if (!interactions.get(a, w.material))
+        out.push_back(fmt::format("particles \"{}\" - wall \"{}\" (material \"{}\")", materials[a].name, w.name,
+                                  materials[w.material].name));
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+double World::critical_time_step() const {
+  const int nm = static_cast<int>(materials.size());
+  std::vector<double> rmin, mmin;
+  smallest_per_material(particles, nm, rmin, mmin);
+  double dt = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < nm; ++a) {
+    if (std::isinf(rmin[a])) continue;
+    for (int b = 0; b < nm; ++b)
+      if (!std::isinf(rmin[b]))
+        if (const ContactLaw* law = interactions.get(a, b))
+          dt = std::min(dt, law->critical_time_step(materials[a], rmin[a], mmin[a]));
+    for (const Wall& w : walls)
+      if (const ContactLaw* law = interactions.get(a, w.material))
+        dt = std::min(dt, law->critical_time_step(materials[a], rmin[a], mmin[a]));
+  }
+  return dt;
+}
+
+void World::initialize(double dt) {
+  dt_ = dt;
+  const int stride = interactions.max_history();
+  pp_.stride = stride;
+  pw_.stride = stride;
+  if (settings.skin > 0.0) {
+    skin_ = settings.skin;
+  } else {
+    double rs = 0.0;
+    for (double r : particles.radius) rs += r;
+    skin_ = particles.size() ? 0.1 * 2.0 * rs / static_cast<double>(particles.size()) : 1e-3;
+  }
+  for (Wall& w : walls) w.update_pose(time_);
+  rebuild_lists();
+  compute_forces();
+}
+
+void World::rebuild_lists() {
+  const double reach = interactions.max_reach();
+  const double extra = reach + skin_;
+  search_.particle_pairs(settings.neighbor, particles.x, particles.radius, extra, keys_);
+  pp_.adopt(keys_);
+  NeighborSearch::wall_pairs(particles.x, particles.radius, walls, extra, keys_);
+  pw_.adopt(keys_);
+  for (std::size_t k = 0; k < pp_.size(); ++k)
+    pp_.law[k] = static_cast<std::int16_t>(
+        interactions.index(particles.material[pp_.i[k]], particles.material[pp_.j[k]]));
+  for (std::size_t k = 0; k < pw_.size(); ++k)
+    pw_.law[k] =
+        static_cast<std::int16_t>(interactions.index(particles.material[pw_.i[k]], walls[pw_.j[k]].material));
+  build_adjacency();
+  x_ref_ = particles.x;
+  wall_point_ref_.resize(walls.size());
+  wall_q_ref_.resize(walls.size());
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    wall_point_ref_[w] = walls[w].point;
+    wall_q_ref_[w] = walls[w].orientation;
+  }
+  // How far from a wall's point a contact can lie: the particles' bounding box, seen from the wall.
+  Vec3 bmin = Vec3::Constant(std::numeric_limits<double>::infinity()), bmax = -bmin;
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    bmin = bmin.cwiseMin(particles.x[i]);
+    bmax = bmax.cwiseMax(particles.x[i]);
+    rmax = std::max(rmax, particles.radius[i]);
+  }
+  wall_extent_ = 0.0;
+  if (!particles.x.empty())
+    for (const Wall& w : walls)
+      for (int c = 0; c < 8; ++c) {
+        const Vec3 corner((c & 1) ? bmax.x() : bmin.x(), (c & 2) ? bmax.y() : bmin.y(),
+                          (c & 4) ? bmax.z() : bmin.z());
+        wall_extent_ = std::max(wall_extent_, (corner - w.point).norm() + rmax + 4.0 * skin_);
+      }
+  ++rebuilds_;
+}
+
+void World::build_adjacency() {
+  const std::size_t n = particles.size();
+  adj_start_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < pp_.size(); ++k) {
+    ++adj_start_[pp_.i[k] + 1];
+    ++adj_start_[pp_.j[k] + 1];
+  }
+  for (std::size_t p = 0; p < n; ++p) adj_start_[p + 1] += adj_start_[p];
+  adj_.resize(adj_start_[n]);
+  std::vector<std::uint32_t> fill(adj_start_.begin(), adj_start_.end() - 1);
+  for (std::size_t k = 0; k < pp_.size(); ++k) {
+    adj_[fill[pp_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
+    adj_[fill[pp_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+  }
+  wall_start_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < pw_.size(); ++k) ++wall_start_[pw_.i[k] + 1];
+  for (std::size_t p = 0; p < n; ++p) wall_start_[p + 1] += wall_start_[p];
+}
+
+bool World::needs_rebuild() const {
+  const std::size_t n = particles.size();
+  double d2max = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : d2max)
+  for (std::size_t i = 0; i < n; ++i) d2max = std::max(d2max, (particles.x[i] - x_ref_[i]).squaredNorm());
+  const double dp = std::sqrt(d2max);
+  if (2.0 * dp > skin_) return true;
+  double dw = 0.0;
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const double angle = walls[w].orientation.angularDistance(wall_q_ref_[w]);
+    dw = std::max(dw, (walls[w].point - wall_point_ref_[w]).norm() + angle * wall_extent_);
+  }
+  return dp + dw > skin_;
+}
+
+void World::compute_forces() {
+  Particles& P = particles;
+  const std::size_t n = P.size();
+  const auto& laws = interactions.laws();
+  const double dt = dt_;
+
+  // Particle-particle contacts, each independent.
+  const std::size_t npp = pp_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < npp; ++k) {
+    const std::uint32_t i = pp_.i[k], j = pp_.j[k];
+    const ContactLaw& law = *laws[pp_.law[k]];
+    double* hist = pp_.history.data() + k * pp_.stride;
+    const Vec3 d = P.x[j] - P.x[i];
+    const double ri = P.radius[i], rj = P.radius[j];
+    const double reach = ri + rj + law.reach();
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= reach * reach) {
+      std::fill_n(hist, pp_.stride, 0.0);
+      pp_.force[k].setZero();
+      pp_.torque_i[k].setZero();
+      pp_.torque_j[k].setZero();
+      pp_.normal_force[k] = pp_.stiffness[k] = pp_.energy[k] = 0.0;
+      pp_.active[k] = 0;
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    ContactKinematics kin;
+    kin.normal = d / dist;
+    kin.overlap = ri + rj - dist;
+    const double li = ri - 0.5 * kin.overlap, lj = rj - 0.5 * kin.overlap;  // lever arms to the contact point
+    kin.rel_velocity = (P.v[i] + P.omega[i].cross(li * kin.normal)) - (P.v[j] + P.omega[j].cross(-lj * kin.normal));
+    kin.rel_omega = P.omega[i] - P.omega[j];
+    kin.radius_eff = ri * rj / (ri + rj);
+    kin.mass_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+    kin.dt = dt;
+    ContactResult res;
+    law.compute(kin, hist, res);
+    const Vec3 arm_f = kin.normal.cross(res.force);
+    pp_.force[k] = res.force;
+    pp_.torque_i[k] = li * arm_f + res.torque;
+    pp_.torque_j[k] = lj * arm_f - res.torque;
+    pp_.normal_force[k] = res.normal_force;
+    pp_.stiffness[k] = res.stiffness;
+    pp_.energy[k] = res.energy;
+    pp_.active[k] = res.active;
+  }
+
+  // Particle-wall contacts.
+  const std::size_t npw = pw_.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < npw; ++k) {
+    const std::uint32_t i = pw_.i[k];
+    const Wall& w = walls[pw_.j[k]];
+    const ContactLaw& law = *laws[pw_.law[k]];
+    double* hist = pw_.history.data() + k * pw_.stride;
+    ContactKinematics kin;
+    const double ri = P.radius[i];
+    if (!w.probe(P.x[i], ri, law.reach(), kin.overlap, kin.normal)) {
+      std::fill_n(hist, pw_.stride, 0.0);
+      pw_.force[k].setZero();
+      pw_.torque_i[k].setZero();
+      pw_.torque_j[k].setZero();
+      pw_.normal_force[k] = pw_.stiffness[k] = pw_.energy[k] = 0.0;
+      pw_.active[k] = 0;
+      continue;
+    }
+    const double li = ri - 0.5 * kin.overlap;
+    const Vec3 cp = P.x[i] + li * kin.normal;  // contact point
+    kin.rel_velocity = P.v[i] + P.omega[i].cross(li * kin.normal) - w.velocity_at(cp);
+    kin.rel_omega = P.omega[i] - w.omega;
+    kin.radius_eff = ri;
+    kin.mass_eff = P.mass[i];
+    kin.dt = dt;
+    ContactResult res;
+    law.compute(kin, hist, res);
+    pw_.force[k] = res.force;
+    pw_.torque_i[k] = li * kin.normal.cross(res.force) + res.torque;
+    pw_.torque_j[k] = (cp - w.point).cross(-res.force) - res.torque;
+    pw_.normal_force[k] = res.normal_force;
+    pw_.stiffness[k] = res.stiffness;
+    pw_.energy[k] = res.energy;
+    pw_.active[k] = res.active;
+  }
+
+  // Per-particle sums in a fixed order (contact order), so the result is the same for any thread count.
+  const Vec3 g = settings.gravity;
+  const double alpha = settings.local_damping, visc = settings.viscous_damping;
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < n; ++p) {
+    Vec3 f = P.mass[p] * g;
+    Vec3 t = Vec3::Zero();
+    for (std::uint32_t s = adj_start_[p]; s < adj_start_[p + 1]; ++s) {
+      const std::uint32_t e = adj_[s];
+      const std::size_t k = e >> 1;
+      if (e & 1u) {
+        f -= pp_.force[k];
+        t += pp_.torque_j[k];
+      } else {
+        f += pp_.force[k];
+        t += pp_.torque_i[k];
+      }
+    }
+    for (std::uint32_t k = wall_start_[p]; k < wall_start_[p + 1]; ++k) {
+      f += pw_.force[k];
+      t += pw_.torque_i[k];
+    }
+    if (visc > 0.0) {
+      f -= visc * P.mass[p] * P.v[p];
+      t -= visc * P.inertia[p].cwiseProduct(P.omega[p]);
+    }
+    if (alpha > 0.0) {
+      // Local non-viscous damping: each component reduced by alpha |F| against the direction of motion.
+      for (int c = 0; c < 3; ++c) {
+        if (P.v[p][c] != 0.0) f[c] -= alpha * std::abs(f[c]) * (P.v[p][c] > 0.0 ? 1.0 : -1.0);
+        if (P.omega[p][c] != 0.0) t[c] -= alpha * std::abs(t[c]) * (P.omega[p][c] > 0.0 ? 1.0 : -1.0);
+      }
+    }
+    P.force[p] = f;
+    P.torque[p] = t;
+  }
+
+  // Wall loads, summed serially in contact order.
+  for (Wall& w : walls) {
+    w.force.setZero();
+    w.torque.setZero();
+    w.stiffness = 0.0;
+    w.contacts = 0;
+  }
+  for (std::size_t k = 0; k < npw; ++k) {
+    if (!pw_.active[k]) continue;
+    Wall& w = walls[pw_.j[k]];
+    w.force -= pw_.force[k];
+    w.torque += pw_.torque_j[k];
+    w.stiffness += pw_.stiffness[k];
+    ++w.contacts;
+  }
+}
+
+void World::half_kick() {
+  Particles& P = particles;
+  const std::size_t n = P.size();
+  const double h = 0.5 * dt_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < n; ++p) {
+    P.v[p] += (h / P.mass[p]) * P.force[p];
+    // Spheres: isotropic inertia, so d(omega)/dt = T / I in the world frame. Clumps will integrate the Euler
+    // equations in the body frame here (their inertia is not isotropic).
+    P.omega[p] += (h / P.inertia[p].x()) * P.torque[p];
+  }
+}
+
+void World::update_servos() {
+  for (Wall& w : walls)
+    for (MotionComponent& m : w.motion.components) {
+      if (m.kind != MotionComponent::Kind::Servo) continue;
+      if (!m.active(time_)) {
+        m.servo_velocity = 0.0;
+        continue;
+      }
+      const double ramp = m.ramp > 0.0 ? std::min(1.0, (time_ - m.start) / m.ramp) : 1.0;
+      const double target = m.target_force * ramp;
+      const double reaction = -w.force.dot(m.direction);
+      const double gain = m.gain > 0.0 ? m.gain : (w.stiffness > 0.0 ? m.alpha / (w.stiffness * dt_) : 1e300);
+      m.servo_velocity = std::clamp(gain * (target - reaction), -m.max_velocity, m.max_velocity);
+    }
+}
+
+void World::step() {
+  Particles& P = particles;
+  const std::size_t n = P.size();
+  half_kick();
+#pragma omp parallel for schedule(static)
+  for (std::size_t p = 0; p < n; ++p) {
+    P.x[p] += dt_ * P.v[p];
+    P.q[p] = (rotation_from_vector(dt_ * P.omega[p]) * P.q[p]).normalized();
+  }
+  for (Wall& w : walls)
+    for (MotionComponent& m : w.motion.components)
+      if (m.kind == MotionComponent::Kind::Servo) m.servo_offset += m.servo_velocity * dt_;
+  time_ += dt_;
+  ++steps_;
+  for (Wall& w : walls) w.update_pose(time_);
+  if (needs_rebuild()) rebuild_lists();
+  compute_forces();
+  half_kick();
+  update_servos();
+}
+
+std::size_t World::active_contacts() const {
+  std::size_t c = 0;
+  for (auto a : pp_.active) c += a;
+  for (auto a : pw_.active) c += a;
+  return c;
+}
+
+Energy World::energy() const {
+  Energy e;
+  const Particles& P = particles;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    e.kinetic += 0.5 * P.mass[p] * P.v[p].squaredNorm();
+    e.rotational += 0.5 * P.inertia[p].dot(P.omega[p].cwiseProduct(P.omega[p]));
+    e.potential -= P.mass[p] * settings.gravity.dot(P.x[p]);
+  }
+  for (double v : pp_.energy) e.elastic += v;
+  for (double v : pw_.energy) e.elastic += v;
+  return e;
+}
+
+void World::check_finite() const {
+  const Particles& P = particles;
+  for (std::size_t p = 0; p < P.size(); ++p)
+    if (!P.x[p].allFinite() || !P.v[p].allFinite() || !P.omega[p].allFinite())
+      throw SimulationError(fmt::format(
+          "particle {} has a non-finite state at t = {:.9g} s (position [{}, {}, {}]); the time step is likely too "
+          "large for the contact stiffness, or a wall is too soft",
+          P.id[p], time_, P.x[p].x(), P.x[p].y(), P.x[p].z()));
+}
+
+}  // namespace pavedem

@@ -1,0 +1,95 @@
+// The simulated system and its time step. The step loop knows neither which scenario nor which contact law it runs.
+//
+// One step (velocity Verlet, docs/architecture.md):
+//   1. half kick   v += F/m dt/2, omega += T/I dt/2        (forces of the previous step)
+//   2. drift       x += v dt, orientation rotated by omega dt
+//   3. walls       pose at t + dt (prescribed motion; servo offset from its current velocity)
+//   4. neighbours  rebuild the candidate lists when anything moved more than half the skin
+//   5. forces      each contact's law in parallel, then a per-particle sum in a fixed order; gravity; damping
+//   6. half kick   with the new forces
+//   7. servos      new servo velocities from the wall loads
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pavedem/geometry/wall.hpp"
+#include "pavedem/neighbor/neighbor.hpp"
+#include "pavedem/particles/material.hpp"
+#include "pavedem/particles/particles.hpp"
+#include "pavedem/world/contacts.hpp"
+
+namespace pavedem {
+
+struct WorldSettings {
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);  ///< m/s^2
+  double local_damping = 0.0;    ///< PFC/YADE local non-viscous damping coefficient, [0, 1)
+  double viscous_damping = 0.0;  ///< global viscous damping rate, 1/s (F -= c m v, T -= c I omega)
+  double skin = 0.0;             ///< Verlet skin, m; 0 = 0.1 x the mean particle diameter
+  NeighborMethod neighbor = NeighborMethod::Cells;
+};
+
+struct Energy {
+  double kinetic = 0.0;     ///< J, translational
+  double rotational = 0.0;  ///< J
+  double potential = 0.0;   ///< J, gravitational, -m g . x
+  double elastic = 0.0;     ///< J, stored in contact springs
+};
+
+class World {
+ public:
+  Particles particles;
+  std::vector<Material> materials;
+  std::vector<Wall> walls;
+  InteractionTable interactions;
+  WorldSettings settings;
+
+  /// Index of a material by name, or -1.
+  int material_index(const std::string& name) const;
+  /// The pairs of materials that can meet (particle-particle and particle-wall) but have no interaction, as text;
+  /// empty when every pair is covered.
+  std::vector<std::string> missing_interactions() const;
+  /// Minimum critical time step over every contact that can occur (s). Needs particles.
+  double critical_time_step() const;
+
+  /// Prepares the first step: walls at t = 0, neighbour lists, forces at t = 0. Call after setting up, with dt.
+  void initialize(double dt);
+  void step();
+
+  double time() const { return time_; }
+  double dt() const { return dt_; }
+  std::uint64_t steps() const { return steps_; }
+  std::uint64_t rebuilds() const { return rebuilds_; }
+  double skin() const { return skin_; }
+  const ContactSet& particle_contacts() const { return pp_; }
+  const ContactSet& wall_contacts() const { return pw_; }
+  std::size_t active_contacts() const;
+  Energy energy() const;
+  /// Throws SimulationError naming the first particle with a non-finite position or velocity.
+  void check_finite() const;
+
+ private:
+  void rebuild_lists();
+  bool needs_rebuild() const;
+  void compute_forces();
+  void half_kick();
+  void update_servos();
+  void build_adjacency();
+
+  double time_ = 0.0, dt_ = 0.0, skin_ = 0.0;
+  std::uint64_t steps_ = 0, rebuilds_ = 0;
+  NeighborSearch search_;
+  std::vector<PairKey> keys_;
+  ContactSet pp_, pw_;
+  // Per particle, the particle contacts it takes part in: entry 2k (as i) or 2k+1 (as j), in contact order.
+  std::vector<std::uint32_t> adj_start_, adj_;
+  std::vector<std::uint32_t> wall_start_;  // per particle, its range in pw_ (sorted by particle)
+  // State at the last rebuild, to decide the next one.
+  std::vector<Vec3> x_ref_;
+  std::vector<Vec3> wall_point_ref_;
+  std::vector<Quat> wall_q_ref_;
+  double wall_extent_ = 0.0;  // farthest a contact can be from a wall's point, m
+};
+
+}  // namespace pavedem
