@@ -6,16 +6,12 @@
 
 namespace pavedem {
 
-static double beta_from_restitution(double e) {
-  const double l = std::log(e);
-  return l / std::sqrt(l * l + kPi * kPi);
-}
-
 HertzMindlinLaw::HertzMindlinLaw(const Params& p)
-    : p_(p), damp_(-2.0 * std::sqrt(5.0 / 6.0) * beta_from_restitution(p.restitution)) {}
+    : p_(p), damp_(hertz_damping_coefficient(p.restitution, p.restitution_model)) {}
 
-HertzMindlinLaw::HertzMindlinLaw(const Material& a, const Material& b, double restitution, double friction)
-    : HertzMindlinLaw(Params{effective_youngs(a, b), effective_shear(a, b), restitution, friction}) {}
+HertzMindlinLaw::HertzMindlinLaw(const Material& a, const Material& b, double restitution, double friction,
+                                 RestitutionModel model)
+    : HertzMindlinLaw(Params{effective_youngs(a, b), effective_shear(a, b), restitution, friction, model}) {}
 
 double HertzMindlinLaw::critical_time_step(const Material& particle, double radius, double) const {
   return rayleigh_time(particle, radius);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "pavedem/contact/law.hpp"
+#include "pavedem/contact/restitution.hpp"
 
 namespace pavedem {
 
@@ -13,10 +14,12 @@ class HertzMindlinLaw : public ContactLaw {
     double shear_eff = 0.0;    ///< G*, Pa
     double restitution = 1.0;  ///< (0, 1]
     double friction = 0.0;     ///< >= 0
+    RestitutionModel restitution_model = RestitutionModel::Exact;
   };
   HertzMindlinLaw(const Params& p);
   /// From the two materials' E and nu.
-  HertzMindlinLaw(const Material& a, const Material& b, double restitution, double friction);
+  HertzMindlinLaw(const Material& a, const Material& b, double restitution, double friction,
+                  RestitutionModel model = RestitutionModel::Exact);
   std::string_view name() const override { return "hertz_mindlin"; }
   int history_size() const override { return 3; }
   /// Rayleigh time of the smallest particle.
@@ -26,7 +29,7 @@ class HertzMindlinLaw : public ContactLaw {
 
  protected:
   Params p_;
-  double damp_;  ///< -2 sqrt(5/6) beta >= 0
+  double damp_;  ///< c_H of the damping force c_H sqrt(S m*) v (normal and tangential), >= 0
 };
 
 }  // namespace pavedem

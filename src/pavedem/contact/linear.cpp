@@ -6,7 +6,7 @@
 
 namespace pavedem {
 
-LinearLaw::LinearLaw(const Params& p) : p_(p), zeta_(damping_ratio(p.restitution)) {}
+LinearLaw::LinearLaw(const Params& p) : p_(p), zeta_(linear_damping_ratio(p.restitution, p.restitution_model)) {}
 
 double LinearLaw::critical_time_step(const Material&, double, double mass) const { return std::sqrt(mass / p_.kn); }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "pavedem/contact/law.hpp"
+#include "pavedem/contact/restitution.hpp"
 
 namespace pavedem {
 
@@ -13,6 +14,7 @@ class LinearLaw final : public ContactLaw {
     double kt = 0.0;           ///< tangential stiffness, N/m
     double restitution = 1.0;  ///< coefficient of normal restitution, (0, 1]
     double friction = 0.0;     ///< Coulomb coefficient, >= 0
+    RestitutionModel restitution_model = RestitutionModel::Exact;
   };
   explicit LinearLaw(const Params& p);
   std::string_view name() const override { return "linear"; }
@@ -24,7 +26,7 @@ class LinearLaw final : public ContactLaw {
 
  private:
   Params p_;
-  double zeta_;  ///< damping ratio from restitution
+  double zeta_;  ///< damping ratio from restitution (normal and tangential)
 };
 
 }  // namespace pavedem

@@ -38,10 +38,4 @@ inline Vec3 tangential_force(const Vec3& n, const Vec3& v_rel, double kt, double
   return ft;
 }
 
-/// Damping ratio from the coefficient of restitution of a linear spring-dashpot: zeta = -ln e / sqrt(pi^2 + ln^2 e).
-inline double damping_ratio(double e) {
-  const double l = std::log(e);
-  return -l / std::sqrt(kPi * kPi + l * l);
-}
-
 }  // namespace pavedem

@@ -88,7 +88,7 @@ void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>
   const int nthreads = omp_get_max_threads();
   thread_out_.resize(nthreads);
   for (auto& t : thread_out_) t.clear();
-#pragma omp parallel num_threads(nthreads)
+#pragma omp parallel num_threads(nthreads) if (n > 256)
   {
     std::vector<PairKey>& local = thread_out_[omp_get_thread_num()];
 #pragma omp for schedule(static)

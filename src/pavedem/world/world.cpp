@@ -9,6 +9,9 @@
 
 namespace pavedem {
 
+// Below this many particles a parallel region costs more than it saves.
+constexpr std::size_t kParallelMin = 256;
+
 int World::material_index(const std::string& name) const {
   for (std::size_t k = 0; k < materials.size(); ++k)
     if (materials[k].name == name) return static_cast<int>(k);
@@ -144,7 +147,7 @@ void World::build_adjacency() {
 bool World::needs_rebuild() const {
   const std::size_t n = particles.size();
   double d2max = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : d2max)
+#pragma omp parallel for schedule(static) reduction(max : d2max) if (n > kParallelMin)
   for (std::size_t i = 0; i < n; ++i) d2max = std::max(d2max, (particles.x[i] - x_ref_[i]).squaredNorm());
   const double dp = std::sqrt(d2max);
   if (2.0 * dp > skin_) return true;
@@ -164,7 +167,7 @@ void World::compute_forces() {
 
   // Particle-particle contacts, each independent.
   const std::size_t npp = pp_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t k = 0; k < npp; ++k) {
     const std::uint32_t i = pp_.i[k], j = pp_.j[k];
     const ContactLaw& law = *laws[pp_.law[k]];
@@ -206,7 +209,7 @@ void World::compute_forces() {
 
   // Particle-wall contacts.
   const std::size_t npw = pw_.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t k = 0; k < npw; ++k) {
     const std::uint32_t i = pw_.i[k];
     const Wall& w = walls[pw_.j[k]];
@@ -244,7 +247,7 @@ void World::compute_forces() {
   // Per-particle sums in a fixed order (contact order), so the result is the same for any thread count.
   const Vec3 g = settings.gravity;
   const double alpha = settings.local_damping, visc = settings.viscous_damping;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t p = 0; p < n; ++p) {
     Vec3 f = P.mass[p] * g;
     Vec3 t = Vec3::Zero();
@@ -299,7 +302,7 @@ void World::half_kick() {
   Particles& P = particles;
   const std::size_t n = P.size();
   const double h = 0.5 * dt_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t p = 0; p < n; ++p) {
     P.v[p] += (h / P.mass[p]) * P.force[p];
     // Spheres: isotropic inertia, so d(omega)/dt = T / I in the world frame. Clumps will integrate the Euler
@@ -328,7 +331,7 @@ void World::step() {
   Particles& P = particles;
   const std::size_t n = P.size();
   half_kick();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t p = 0; p < n; ++p) {
     P.x[p] += dt_ * P.v[p];
     P.q[p] = (rotation_from_vector(dt_ * P.omega[p]) * P.q[p]).normalized();

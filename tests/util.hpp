@@ -1,0 +1,50 @@
+// Small helpers for building worlds in tests without a scene file.
+#pragma once
+
+#include <cmath>
+#include <memory>
+
+#include "pavedem/contact/hertz_mindlin.hpp"
+#include "pavedem/core/rng.hpp"
+#include "pavedem/contact/linear.hpp"
+#include "pavedem/world/world.hpp"
+
+namespace pavedem::test {
+
+inline int add_material(World& w, const std::string& name, double rho, double E, double nu) {
+  w.materials.push_back(Material{name, rho, E, nu});
+  w.interactions.resize(static_cast<int>(w.materials.size()));
+  return static_cast<int>(w.materials.size()) - 1;
+}
+
+/// Rebuilds the interaction table of a one- or two-material world with the same Hertz-Mindlin law everywhere.
+inline void hertz_everywhere(World& w, double e, double mu) {
+  const int n = static_cast<int>(w.materials.size());
+  w.interactions = InteractionTable();
+  w.interactions.resize(n);
+  for (int a = 0; a < n; ++a)
+    for (int b = a; b < n; ++b)
+      w.interactions.set(a, b, std::make_unique<HertzMindlinLaw>(w.materials[a], w.materials[b], e, mu));
+}
+
+inline void linear_everywhere(World& w, double kn, double kt, double e, double mu) {
+  const int n = static_cast<int>(w.materials.size());
+  w.interactions = InteractionTable();
+  w.interactions.resize(n);
+  for (int a = 0; a < n; ++a)
+    for (int b = a; b < n; ++b)
+      w.interactions.set(a, b, std::make_unique<LinearLaw>(LinearLaw::Params{kn, kt, e, mu}));
+}
+
+inline Wall plane(const Vec3& point, const Vec3& normal, int material = 0) {
+  Wall w;
+  w.shape = WallShape::Plane;
+  w.point0 = w.point = point;
+  w.axis0 = w.axis = normal.normalized();
+  w.material = material;
+  return w;
+}
+
+inline double sphere_mass(double rho, double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; }
+
+}  // namespace pavedem::test
