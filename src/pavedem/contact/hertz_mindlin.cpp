@@ -28,7 +28,8 @@ void HertzMindlinLaw::compute(const ContactKinematics& k, double* h, ContactResu
   const double st = 8.0 * p_.shear_eff * a;
   const double vn = k.normal.dot(k.rel_velocity);  // > 0 approaching
   const double fe = (4.0 / 3.0) * p_.youngs_eff * a * k.overlap;  // (4/3) E* sqrt(R*) delta^{3/2}
-  double fn = fe + damp_ * std::sqrt(sn * k.mass_eff) * vn;
+  const double cn = damp_ * std::sqrt(sn * k.mass_eff);
+  double fn = fe + cn * vn;
   if (fn < 0.0) fn = 0.0;
   const double ct = damp_ * std::sqrt(st * k.mass_eff);
   double et = 0.0;
@@ -37,6 +38,7 @@ void HertzMindlinLaw::compute(const ContactKinematics& k, double* h, ContactResu
   out.torque = Vec3::Zero();
   out.normal_force = fn;
   out.stiffness = sn;
+  out.damping = cn;
   out.energy = 0.4 * fe * k.overlap + et;  // (8/15) E* sqrt(R*) delta^{5/2}
   out.active = true;
 }

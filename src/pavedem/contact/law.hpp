@@ -32,6 +32,7 @@ struct ContactResult {
                                      ///< j gets the opposite
   double normal_force = 0.0;         ///< signed normal force magnitude, N; > 0 compressive
   double stiffness = 0.0;            ///< tangent normal stiffness dF_n/d(overlap), N/m (servo gains, checks)
+  double damping = 0.0;              ///< normal viscous coefficient dF_n/d(v_n), N s/m (servo gains)
   double energy = 0.0;               ///< elastic energy stored in the contact's springs, J
   bool active = false;               ///< true while the contact carries load
 };

@@ -27,6 +27,7 @@ void LinearLaw::compute(const ContactKinematics& k, double* h, ContactResult& ou
   out.torque = Vec3::Zero();
   out.normal_force = fn;
   out.stiffness = p_.kn;
+  out.damping = cn;
   out.energy = 0.5 * p_.kn * k.overlap * k.overlap + et;
   out.active = true;
 }

@@ -36,6 +36,7 @@ struct Wall {
   Vec3 force = Vec3::Zero();   ///< N
   Vec3 torque = Vec3::Zero();  ///< about `point`, N m
   double stiffness = 0.0;      ///< sum of the tangent normal stiffness of its contacts, N/m
+  double damping = 0.0;        ///< sum of the normal damping coefficients of its contacts, N s/m
   int contacts = 0;
 
   /// Sets point/axis/velocity/omega for time t.

@@ -52,6 +52,7 @@ void ContactSet::adopt(const std::vector<PairKey>& keys) {
   torque_j.assign(n, Vec3::Zero());
   normal_force.assign(n, 0.0);
   stiffness.assign(n, 0.0);
+  damping.assign(n, 0.0);
   energy.assign(n, 0.0);
   active.assign(n, 0);
 }

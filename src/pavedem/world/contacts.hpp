@@ -46,6 +46,7 @@ struct ContactSet {
   std::vector<Vec3> torque_j;   ///< on j about its centre (wall: about the wall's point), N m
   std::vector<double> normal_force;  ///< N, > 0 compressive
   std::vector<double> stiffness;     ///< N/m
+  std::vector<double> damping;       ///< N s/m
   std::vector<double> energy;        ///< J
   std::vector<std::uint8_t> active;
 

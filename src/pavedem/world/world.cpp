@@ -181,7 +181,7 @@ void World::compute_forces() {
       pp_.force[k].setZero();
       pp_.torque_i[k].setZero();
       pp_.torque_j[k].setZero();
-      pp_.normal_force[k] = pp_.stiffness[k] = pp_.energy[k] = 0.0;
+      pp_.normal_force[k] = pp_.stiffness[k] = pp_.damping[k] = pp_.energy[k] = 0.0;
       pp_.active[k] = 0;
       continue;
     }
@@ -203,6 +203,7 @@ void World::compute_forces() {
     pp_.torque_j[k] = lj * arm_f - res.torque;
     pp_.normal_force[k] = res.normal_force;
     pp_.stiffness[k] = res.stiffness;
+    pp_.damping[k] = res.damping;
     pp_.energy[k] = res.energy;
     pp_.active[k] = res.active;
   }
@@ -222,7 +223,7 @@ void World::compute_forces() {
       pw_.force[k].setZero();
       pw_.torque_i[k].setZero();
       pw_.torque_j[k].setZero();
-      pw_.normal_force[k] = pw_.stiffness[k] = pw_.energy[k] = 0.0;
+      pw_.normal_force[k] = pw_.stiffness[k] = pw_.damping[k] = pw_.energy[k] = 0.0;
       pw_.active[k] = 0;
       continue;
     }
@@ -240,6 +241,7 @@ void World::compute_forces() {
     pw_.torque_j[k] = (cp - w.point).cross(-res.force) - res.torque;
     pw_.normal_force[k] = res.normal_force;
     pw_.stiffness[k] = res.stiffness;
+    pw_.damping[k] = res.damping;
     pw_.energy[k] = res.energy;
     pw_.active[k] = res.active;
   }
@@ -286,6 +288,7 @@ void World::compute_forces() {
     w.force.setZero();
     w.torque.setZero();
     w.stiffness = 0.0;
+    w.damping = 0.0;
     w.contacts = 0;
   }
   for (std::size_t k = 0; k < npw; ++k) {
@@ -294,6 +297,7 @@ void World::compute_forces() {
     w.force -= pw_.force[k];
     w.torque += pw_.torque_j[k];
     w.stiffness += pw_.stiffness[k];
+    w.damping += pw_.damping[k];
     ++w.contacts;
   }
 }
@@ -322,7 +326,10 @@ void World::update_servos() {
       const double ramp = m.ramp > 0.0 ? std::min(1.0, (time_ - m.start) / m.ramp) : 1.0;
       const double target = m.target_force * ramp;
       const double reaction = -w.force.dot(m.direction);
-      const double gain = m.gain > 0.0 ? m.gain : (w.stiffness > 0.0 ? m.alpha / (w.stiffness * dt_) : 1e300);
+      // Automatic gain: move a fraction alpha of the way to the target in one step, judged by how the contact
+      // forces answer a wall displacement within one step: stiffness plus damping over dt.
+      const double k_step = w.stiffness + w.damping / dt_;
+      const double gain = m.gain > 0.0 ? m.gain : (k_step > 0.0 ? m.alpha / (k_step * dt_) : 1e300);
       m.servo_velocity = std::clamp(gain * (target - reaction), -m.max_velocity, m.max_velocity);
     }
 }

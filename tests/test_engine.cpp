@@ -1,0 +1,323 @@
+// The engine's fast paths against their brute-force twins, determinism across thread counts, wall geometry and
+// motion against closed forms, the force servo.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "pavedem/scenario/fill.hpp"
+#include "util.hpp"
+
+using namespace pavedem;
+using namespace pavedem::test;
+
+namespace {
+
+/// A polydisperse cloud (radius ratio 10:1, as 1.9 - 19 mm aggregate) in a box, with some close pairs.
+void polydisperse_cloud(std::vector<Vec3>& x, std::vector<double>& r, std::size_t n, std::uint64_t seed) {
+  Rng rng(seed);
+  FillRegion box;
+  box.min = Vec3::Zero();
+  box.max = Vec3(0.06, 0.06, 0.06);
+  RadiusDistribution d;
+  d.kind = RadiusDistribution::Kind::Discrete;
+  d.values = {0.00095, 0.0019, 0.0047, 0.0095};
+  d.fractions = {0.25, 0.25, 0.25, 0.25};
+  d.by_volume = true;
+  r = d.draw(n, rng);
+  x = random_fill(box, r, {}, {}, rng);
+  ASSERT_EQ(x.size(), r.size());
+}
+
+/// A settling bed: `n` spheres poured into a box with five walls, Hertz-Mindlin with friction.
+World poured_bed(std::size_t n, NeighborMethod method, double height = 0.025) {
+  World w;
+  w.settings.neighbor = method;
+  add_material(w, "m", 2500, 5e7, 0.25);
+  hertz_everywhere(w, 0.5, 0.5);
+  const double L = 0.04;
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ()));
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX()));
+  w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX()));
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY()));
+  w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY()));
+  Rng rng(42);
+  FillRegion box;
+  box.min = Vec3::Zero();
+  box.max = Vec3(L, L, height);
+  RadiusDistribution d;
+  d.kind = RadiusDistribution::Kind::Uniform;
+  d.min = 0.001;
+  d.max = 0.002;
+  const auto r = d.draw(n, rng);
+  const auto x = random_fill(box, r, {}, {}, rng);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    w.particles.add_sphere(x[k], r[k], 2500, 0, Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.3));
+  w.initialize(0.2 * w.critical_time_step());
+  return w;
+}
+
+}  // namespace
+
+TEST(Neighbor, CellListsFindExactlyTheBruteForcePairs) {
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  polydisperse_cloud(x, r, 3000, 3);
+  NeighborSearch fast, slow;
+  for (double extra : {1e-4, 1e-3, 4e-3}) {
+    std::vector<PairKey> a, b;
+    fast.particle_pairs(NeighborMethod::Cells, x, r, extra, a);
+    slow.particle_pairs(NeighborMethod::Brute, x, r, extra, b);
+    EXPECT_GT(b.size(), 0u);
+    EXPECT_EQ(a, b) << "extra = " << extra;
+  }
+}
+
+TEST(Neighbor, CellListsFindExactlyTheBruteForcePairsInADenseBed) {
+  World w = poured_bed(800, NeighborMethod::Cells, 0.04);
+  while (w.time() < 0.1) w.step();  // settle into contact
+  NeighborSearch fast, slow;
+  std::vector<PairKey> a, b;
+  fast.particle_pairs(NeighborMethod::Cells, w.particles.x, w.particles.radius, 1e-4, a);
+  slow.particle_pairs(NeighborMethod::Brute, w.particles.x, w.particles.radius, 1e-4, b);
+  EXPECT_GT(a.size(), w.particles.size());
+  EXPECT_EQ(a, b);
+}
+
+TEST(Neighbor, SmallParticlesDoNotScanTheWholeCellOfALargeOne) {
+  // With a 10:1 size ratio the cell is sized by the mean diameter, not the largest: a small particle's box spans one
+  // or two cells, so candidate tests stay proportional to the number of neighbours.
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  polydisperse_cloud(x, r, 3000, 5);
+  NeighborSearch fast;
+  std::vector<PairKey> a;
+  fast.particle_pairs(NeighborMethod::Cells, x, r, 1e-4, a);
+  EXPECT_LT(fast.cell_size(), 2.5 * *std::max_element(r.begin(), r.end()));
+}
+
+TEST(Determinism, FastPathEqualsBruteForceTwinBitForBit) {
+  World a = poured_bed(300, NeighborMethod::Cells, 0.012), b = poured_bed(300, NeighborMethod::Brute, 0.012);
+  for (int s = 0; s < 4000; ++s) a.step(), b.step();
+  ASSERT_GT(a.active_contacts(), 100u);
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << i;
+    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << i;
+  }
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveIdenticalResults) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  World a = poured_bed(1200, NeighborMethod::Cells, 0.03);
+  for (int s = 0; s < 4000; ++s) a.step();
+  omp_set_num_threads(2);
+  World b = poured_bed(1200, NeighborMethod::Cells, 0.03);
+  for (int s = 0; s < 4000; ++s) b.step();
+  omp_set_num_threads(saved);
+  ASSERT_GT(a.active_contacts(), 500u);
+  EXPECT_EQ(a.rebuilds(), b.rebuilds());
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << i;
+    ASSERT_EQ(a.particles.v[i], b.particles.v[i]) << i;
+    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << i;
+  }
+  for (std::size_t k = 0; k < a.walls.size(); ++k) ASSERT_EQ(a.walls[k].force, b.walls[k].force);
+}
+
+TEST(Contacts, HistorySurvivesNeighbourListRebuilds) {
+  // A sphere rolling down a slope is held back by the static friction of its tangential spring. With a tiny skin
+  // the contact list is rebuilt every few steps: if the spring were lost at a rebuild the sphere would slip and
+  // accelerate faster than (5/7) g sin(theta). The run must equal, bit for bit, one with no rebuilds at all.
+  auto run = [](double skin) {
+    World w;
+    w.settings.skin = skin;
+    add_material(w, "m", 2500, 1e7, 0.25);
+    linear_everywhere(w, 1e5, 1e5, 0.3, 0.8);
+    const double th = 10.0 * kPi / 180.0, R = 0.01, m = sphere_mass(2500, R);
+    const Vec3 n(std::sin(th), 0, std::cos(th));
+    w.walls.push_back(plane(Vec3::Zero(), n));
+    w.particles.add_sphere((R - m * 9.81 * std::cos(th) / 1e5) * n, R, 2500, 0);
+    w.initialize(1e-5);
+    for (int s = 0; s < 20000; ++s) w.step();
+    return w;
+  };
+  const World a = run(1e-7), b = run(1.0);
+  EXPECT_GT(a.rebuilds(), 1000u);
+  EXPECT_EQ(b.rebuilds(), 1u);
+  EXPECT_EQ(a.particles.x[0], b.particles.x[0]);
+  const double th = 10.0 * kPi / 180.0, t = a.time(), acc = 5.0 / 7.0 * 9.81 * std::sin(th);
+  EXPECT_NEAR(a.particles.v[0].norm() / (acc * t), 1.0, 5e-3);
+}
+
+TEST(Walls, ProbeDistancesOfPlaneDiscAndCylinder) {
+  double ov;
+  Vec3 n;
+  Wall p = plane(Vec3(0, 0, 1), Vec3::UnitZ());
+  ASSERT_TRUE(p.probe(Vec3(5, -3, 1.004), 0.005, 0.0, ov, n));
+  EXPECT_NEAR(ov, 0.001, 1e-12);
+  EXPECT_EQ(n, Vec3(0, 0, -1));
+  EXPECT_FALSE(p.probe(Vec3(0, 0, 1.01), 0.005, 0.001, ov, n));
+  EXPECT_TRUE(p.probe(Vec3(0, 0, 1.0055), 0.005, 0.001, ov, n));
+
+  Wall d = p;
+  d.shape = WallShape::Disc;
+  d.radius = 0.05;
+  ASSERT_TRUE(d.probe(Vec3(0.01, 0, 0.997), 0.005, 0.0, ov, n));  // below the disc: two-sided
+  EXPECT_NEAR(ov, 0.002, 1e-12);
+  EXPECT_NEAR(n.z(), 1.0, 1e-12);
+  ASSERT_TRUE(d.probe(Vec3(0.053, 0, 1.0), 0.005, 0.0, ov, n));  // at the rim
+  EXPECT_NEAR(ov, 0.002, 1e-12);
+  EXPECT_NEAR(n.x(), -1.0, 1e-12);
+  EXPECT_FALSE(d.probe(Vec3(0.06, 0, 1.0), 0.005, 0.0, ov, n));
+
+  Wall c;
+  c.shape = WallShape::Cylinder;
+  c.point0 = c.point = Vec3(1, 1, 0);
+  c.axis0 = c.axis = Vec3::UnitZ();
+  c.radius = 0.05;
+  c.height = 0.1;
+  ASSERT_TRUE(c.probe(Vec3(1.047, 1, 0.05), 0.005, 0.0, ov, n));
+  EXPECT_NEAR(ov, 0.002, 1e-12);
+  EXPECT_NEAR(n.x(), 1.0, 1e-12);  // towards the wall, outwards
+  EXPECT_FALSE(c.probe(Vec3(1.0, 1, 0.05), 0.005, 0.0, ov, n));
+  EXPECT_FALSE(c.probe(Vec3(1.047, 1, 0.2), 0.005, 0.0, ov, n));  // beyond the end
+  c.outer = true;
+  ASSERT_TRUE(c.probe(Vec3(1.053, 1, 0.05), 0.005, 0.0, ov, n));
+  EXPECT_NEAR(ov, 0.002, 1e-12);
+  EXPECT_NEAR(n.x(), -1.0, 1e-12);
+}
+
+TEST(Walls, PrescribedMotionsFollowTheirClosedForms) {
+  Wall w = plane(Vec3(0, 0, 0.1), Vec3::UnitZ());
+  MotionComponent vib;
+  vib.kind = MotionComponent::Kind::Vibration;
+  vib.amplitude = 0.002;
+  vib.frequency = 30.0;
+  vib.direction = Vec3::UnitZ();
+  w.motion.components.push_back(vib);
+  for (double t : {0.0, 0.004, 0.01, 0.0123}) {
+    w.update_pose(t);
+    EXPECT_NEAR(w.point.z(), 0.1 + 0.002 * std::sin(2 * kPi * 30 * t), 1e-15);
+    EXPECT_NEAR(w.velocity.z(), 0.002 * 2 * kPi * 30 * std::cos(2 * kPi * 30 * t), 1e-12);
+  }
+  // Rotation about a pivot, after a translation: a point and its velocity.
+  Wall r = plane(Vec3(1, 0, 0), Vec3::UnitZ());
+  MotionComponent lin;
+  lin.kind = MotionComponent::Kind::Velocity;
+  lin.velocity = Vec3(0, 0, 0.5);
+  lin.end = 2.0;
+  MotionComponent rot;
+  rot.kind = MotionComponent::Kind::Rotation;
+  rot.pivot = Vec3::Zero();
+  rot.axis = Vec3::UnitY();
+  rot.angular_velocity = 0.3;
+  r.motion.components = {lin, rot};
+  const double t = 1.5, phi = 0.3 * t;
+  r.update_pose(t);
+  // Before rotation the point is at (1, 0, 0.75); rotated about y by phi.
+  const Vec3 p0(1, 0, 0.5 * t);
+  const Vec3 expect(std::cos(phi) * p0.x() + std::sin(phi) * p0.z(), 0, -std::sin(phi) * p0.x() + std::cos(phi) * p0.z());
+  EXPECT_NEAR((r.point - expect).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((r.axis - Vec3(std::sin(phi), 0, std::cos(phi))).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((r.omega - Vec3(0, 0.3, 0)).norm(), 0.0, 1e-14);
+  // Velocity by finite differences of the pose.
+  Wall a = r, b = r;
+  a.update_pose(t - 1e-6);
+  b.update_pose(t + 1e-6);
+  EXPECT_NEAR(((b.point - a.point) / 2e-6 - r.velocity).norm(), 0.0, 1e-8);
+  // After `end` the translation stops.
+  r.update_pose(3.0);
+  Wall q = r;
+  q.update_pose(3.0 + 1e-6);
+  EXPECT_NEAR(((q.point - r.point) / 1e-6 - Vec3(0, 0.3, 0).cross(r.point)).norm(), 0.0, 1e-7);
+}
+
+TEST(Walls, VibratingFloorLaunchesASphereAboveOneG) {
+  // A sphere on a plate vibrating at a peak acceleration A (2 pi f)^2 > g leaves the plate; below g it never does.
+  for (double ratio : {0.5, 2.0}) {
+    World w;
+    add_material(w, "m", 2500, 1e7, 0.25);
+    linear_everywhere(w, 1e5, 2e4, 0.5, 0.5);
+    const double f = 20.0, A = ratio * 9.81 / std::pow(2 * kPi * f, 2);
+    Wall floor = plane(Vec3::Zero(), Vec3::UnitZ());
+    MotionComponent vib;
+    vib.kind = MotionComponent::Kind::Vibration;
+    vib.amplitude = A;
+    vib.frequency = f;
+    floor.motion.components.push_back(vib);
+    w.walls.push_back(floor);
+    const double m = sphere_mass(2500, 0.005);
+    w.particles.add_sphere(Vec3(0, 0, 0.005 - m * 9.81 / 1e5), 0.005, 2500, 0);
+    w.initialize(2e-5);
+    bool left = false;
+    while (w.time() < 0.5) {
+      w.step();
+      if (w.time() > 0.05 && w.wall_contacts().size() && !w.wall_contacts().active[0]) left = true;
+    }
+    EXPECT_EQ(left, ratio > 1.0) << ratio;
+  }
+}
+
+TEST(Walls, ServoHoldsTheTargetForce) {
+  // Three spheres stacked in a mould on a floor; a lid above them is servo-controlled to press with 5 N. At rest the
+  // lid's reaction equals the target and the floor carries the target plus the weight.
+  World w;
+  add_material(w, "m", 2500, 5e7, 0.25);
+  hertz_everywhere(w, 0.3, 0.3);
+  const double R = 0.005, m = sphere_mass(2500, R);
+  w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
+  Wall mould;
+  mould.shape = WallShape::Cylinder;
+  mould.radius = 1.01 * R;
+  mould.height = 0.1;
+  w.walls.push_back(mould);
+  Wall lid;
+  lid.shape = WallShape::Disc;
+  lid.point0 = lid.point = Vec3(0, 0, 0.04);
+  lid.axis0 = lid.axis = -Vec3::UnitZ();
+  lid.radius = 0.02;
+  MotionComponent servo;
+  servo.kind = MotionComponent::Kind::Servo;
+  servo.direction = -Vec3::UnitZ();
+  servo.target_force = 5.0;
+  servo.max_velocity = 0.05;
+  lid.motion.components.push_back(servo);
+  w.walls.push_back(lid);
+  for (int k = 0; k < 3; ++k) w.particles.add_sphere(Vec3(0, 0, R + 2.2 * R * k), R, 2500, 0);
+  w.initialize(0.2 * w.critical_time_step());
+  while (w.time() < 0.6) w.step();
+  EXPECT_EQ(w.walls[2].contacts, 1);
+  EXPECT_NEAR(w.walls[2].force.z(), 5.0, 5e-3);
+  EXPECT_NEAR(-w.walls[0].force.z(), 5.0 + 3 * m * 9.81, 1e-2);
+}
+
+TEST(Walls, CylinderMouldHoldsARestingColumn) {
+  // Spheres in a cylinder on a floor: at rest, floor + mould friction carry the weight.
+  World w;
+  add_material(w, "m", 2500, 5e7, 0.25);
+  hertz_everywhere(w, 0.3, 0.3);
+  w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
+  Wall c;
+  c.shape = WallShape::Cylinder;
+  c.radius = 0.01;
+  c.height = 0.1;
+  w.walls.push_back(c);
+  Rng rng(1);
+  FillRegion reg;
+  reg.kind = FillRegion::Kind::Cylinder;
+  reg.radius = 0.01;
+  reg.height = 0.05;
+  const std::vector<double> r(150, 0.0015);
+  const auto x = random_fill(reg, r, {}, {}, rng);
+  ASSERT_EQ(x.size(), r.size());
+  double weight = 0.0;
+  for (const auto& p : x) weight += sphere_mass(2500, 0.0015) * 9.81, w.particles.add_sphere(p, 0.0015, 2500, 0);
+  w.initialize(0.2 * w.critical_time_step());
+  while (w.time() < 0.4) w.step();
+  for (const auto& p : w.particles.x) {
+    ASSERT_LT(std::hypot(p.x(), p.y()), 0.01 - 0.0015 + 1e-4);
+    ASSERT_GT(p.z(), 0.0015 - 1e-4);
+  }
+  const Energy e = w.energy();
+  EXPECT_LT(e.kinetic, 1e-6 * weight * 0.01);
+  EXPECT_NEAR(w.walls[0].force.z() + w.walls[1].force.z(), -weight, 1e-3 * weight);
+}
