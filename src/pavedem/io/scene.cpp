@@ -253,7 +253,13 @@ void read_fill(Section& s, std::size_t index, World& world, std::uint64_t seed, 
     region.point = s.vec3("point").value_or(Vec3::Zero());
     if (!s.has("point")) s.error("point", "missing; expected the centre of the bottom end [x, y, z]");
     region.axis = unit(s, "axis", Vec3::UnitZ());
-    region.radius = s.required_number("radius", Range::positive());
+    // `radius` of a fill is the spheres' radius, so the cylinder's own radius has a key of its own.
+    if (!s.has("region_radius")) {
+      s.touch("region_radius");
+      s.error("region_radius", "missing; expected the radius of the cylinder in m (`radius` is the spheres' radius)");
+    } else {
+      region.radius = s.number("region_radius", Range::positive()).value_or(0.0);
+    }
     region.height = s.required_number("height", Range::positive());
   } else {
     region.min = s.vec3("min").value_or(Vec3::Zero());
@@ -351,13 +357,15 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   Diagnostics diag(path);
   Section top(&root, "", diag, 1);
   World& world = scene.world;
+  int dt_line = 0, ids_line = 0;  // for the whole-scene checks below, which run after the sections are read
 
   // [simulation]
   {
     auto sec = top.sub("simulation");
     Section s = sec ? *sec : Section(nullptr, "simulation", diag, 1);
-    if (!sec) diag.error(1, "simulation", "missing [simulation] table (duration is required)");
+    if (!sec && !top.has("simulation")) diag.error(1, "simulation", "missing [simulation] table (duration is required)");
     scene.duration = s.required_number("duration", Range::positive());
+    dt_line = s.line_of("dt");
     if (s.has("dt") && s.table()->get("dt")->is_string()) {
       auto v = s.choice("dt", {"auto"});
       scene.dt_auto = true;
@@ -386,6 +394,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     scene.output.particles = s.boolean("particles").value_or(true);
     scene.output.progress = s.boolean("progress");
     if (s.has("particle_ids")) {
+      ids_line = s.line_of("particle_ids");
       if (auto ids = s.numbers("particle_ids", Range::non_negative()))
         for (double v : *ids) {
           if (v != std::floor(v)) {
@@ -474,14 +483,14 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     diag.error(0, "interaction", fmt::format("no [[interaction]] for {}", m));
   for (std::int64_t id : scene.output.particle_ids)
     if (id >= static_cast<std::int64_t>(world.particles.size()))
-      diag.error(0, "output.particle_ids", fmt::format("no particle with id {} (the scene has {})", id, world.particles.size()));
+      diag.error(ids_line, "output.particle_ids", fmt::format("no particle with id {} (the scene has {})", id, world.particles.size()));
   diag.throw_if_any();
 
   scene.dt_critical = world.critical_time_step();
   if (scene.dt_auto) {
     scene.dt = scene.dt_safety * scene.dt_critical;
   } else if (scene.dt > scene.dt_critical) {
-    diag.error(0, "simulation.dt",
+    diag.error(dt_line, "simulation.dt",
                fmt::format("{:.6g} s is above the critical time step {:.6g} s of this scene (Rayleigh time or "
                            "sqrt(m/k) of the smallest particle); use dt = \"auto\" or at most {:.6g} s",
                            scene.dt, scene.dt_critical, scene.dt_safety * scene.dt_critical));

@@ -150,7 +150,9 @@ std::optional<std::int64_t> Section::integer(std::string_view key, Range r) {
     return std::nullopt;
   }
   if (!r.contains(static_cast<double>(*v))) {
-    error(key, fmt::format("expected an integer in {}, got {}", r.describe().substr(9), *v));
+    std::string range = r.describe();  // "a number in [a, b]" / "a number >= a": drop the "a number "
+    if (range.rfind("a number ", 0) == 0) range = range.substr(9);
+    error(key, fmt::format("expected an integer {}, got {}", range, *v));
     return std::nullopt;
   }
   return v;
@@ -188,7 +190,8 @@ std::optional<Vec3> Section::vec3(std::string_view key) {
   if (!n) return std::nullopt;
   const toml::array* a = n->as_array();
   if (!a || a->size() != 3) {
-    error(key, fmt::format("expected an array of three numbers [x, y, z], got {}", type_name(*n)));
+    error(key, fmt::format("expected an array of three numbers [x, y, z], got {}",
+                           a ? fmt::format("an array of {} elements", a->size()) : type_name(*n)));
     return std::nullopt;
   }
   Vec3 out;

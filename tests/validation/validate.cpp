@@ -1,0 +1,171 @@
+// Long validation runs behind docs/validation.md: writes CSV tables that scripts/plot_validation.py turns into
+// figures. Run by scripts/validate.sh (not part of the CI suite; the suite runs shorter versions of each check).
+//   pavedem_validate OUT_DIR [--quick]
+#include <omp.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <string>
+
+#include "../packing_util.hpp"
+
+using namespace pavedem;
+using namespace pavedem::test;
+
+namespace {
+
+std::ofstream open_csv(const std::string& dir, const std::string& name, const std::string& header) {
+  std::ofstream f(dir + "/" + name);
+  f << header << "\n";
+  return f;
+}
+
+// Chung & Ooi test 1: force-overlap curve of two glass spheres at +-10 m/s against Hertz.
+void impact_curve(const std::string& dir) {
+  const double R = 0.01, E = 4.8e10, nu = 0.2, rho = 2800, v = 10.0;
+  World w;
+  w.settings.gravity = Vec3::Zero();
+  add_material(w, "glass", rho, E, nu);
+  hertz_everywhere(w, 1.0, 0.0);
+  w.particles.add_sphere(Vec3(-R - 1e-6, 0, 0), R, rho, 0, Vec3(v, 0, 0));
+  w.particles.add_sphere(Vec3(R + 1e-6, 0, 0), R, rho, 0, Vec3(-v, 0, 0));
+  const double es = effective_youngs(w.materials[0], w.materials[0]);
+  w.initialize(2e-8);
+  auto f = open_csv(dir, "impact_curve.csv", "time,overlap,force,hertz_force");
+  bool touched = false;
+  while (w.time() < 1e-4) {
+    w.step();
+    const double d = 2 * R - (w.particles.x[1] - w.particles.x[0]).norm();
+    const double fn = w.particle_contacts().size() ? w.particle_contacts().normal_force[0] : 0.0;
+    if (d > 0) touched = true;
+    if (touched && d < 0) break;
+    if (d > 0 && w.steps() % 20 == 0)
+      f << fmt::format("{:.9g},{:.9g},{:.9g},{:.9g}\n", w.time(), d, fn,
+                       4.0 / 3.0 * es * std::sqrt(R / 2) * std::pow(d, 1.5));
+  }
+}
+
+double restitution(bool hertz, double e, RestitutionModel model) {
+  const double R = 0.01, rho = 2800, kn = 1e8, v = 1.0;
+  World w;
+  w.settings.gravity = Vec3::Zero();
+  add_material(w, "glass", rho, 4.8e10, 0.2);
+  w.interactions.resize(1);
+  if (hertz)
+    w.interactions.set(0, 0, std::make_unique<HertzMindlinLaw>(w.materials[0], w.materials[0], e, 0.0, model));
+  else
+    w.interactions.set(0, 0, std::make_unique<LinearLaw>(LinearLaw::Params{kn, 2.0 / 7.0 * kn, e, 0.0, model}));
+  w.particles.add_sphere(Vec3(0, 0, R + 1e-6), R, rho, 0, Vec3(0, 0, -v));
+  w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
+  w.initialize(5e-8);
+  while (w.time() < 0.05 && !(w.particles.x[0].z() > R + 1e-5 && w.particles.v[0].z() > 0)) w.step();
+  return w.particles.v[0].z() / v;
+}
+
+void restitution_sweep(const std::string& dir) {
+  auto f = open_csv(dir, "restitution.csv", "e_input,linear_exact,hertz_exact,linear_formula,hertz_formula");
+  for (double e = 0.1; e <= 1.0001; e += 0.05)
+    f << fmt::format("{:.3f},{:.5f},{:.5f},{:.5f},{:.5f}\n", e, restitution(false, e, RestitutionModel::Exact),
+                     restitution(true, e, RestitutionModel::Exact), restitution(false, e, RestitutionModel::Formula),
+                     restitution(true, e, RestitutionModel::Formula));
+}
+
+// Chung & Ooi test 3: oblique impact of an alumina sphere on a plane, angles 1 .. 85 deg.
+void oblique_sweep(const std::string& dir) {
+  const double R = 2.55e-3, E = 3.8e11, nu = 0.23, rho = 4000, mu = 0.092, V = 3.9;
+  auto f = open_csv(dir, "oblique.csv", "angle_deg,vt_ratio,spin,rigid_vt_ratio,rigid_spin");
+  for (double a = 1.0; a <= 85.0; a += (a < 20 ? 1.0 : 5.0)) {
+    World w;
+    w.settings.gravity = Vec3::Zero();
+    add_material(w, "alumina", rho, E, nu);
+    hertz_everywhere(w, 1.0, mu);
+    const double th = a * kPi / 180.0;
+    const Vec3 v(V * std::sin(th), 0, -V * std::cos(th));
+    w.particles.add_sphere(Vec3(0, 0, R + 1e-7), R, rho, 0, v);
+    w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
+    w.initialize(2e-9);
+    while (w.time() < 1e-4 && !(w.particles.v[0].z() > 0 && w.wall_contacts().active[0] == 0 && w.time() > 1e-6))
+      w.step();
+    // Rigid-body theory with Coulomb friction (e = 1): sliding throughout above tan = 7 mu, else ends rolling.
+    const double tn = std::tan(th), lim = 3.5 * mu * 2.0;
+    const double rv = tn > lim ? 1.0 - 2.0 * mu / tn : 5.0 / 7.0;
+    const double rs = tn > lim ? 5.0 * mu / tn : 5.0 / 7.0;
+    f << fmt::format("{:.1f},{:.5f},{:.5f},{:.5f},{:.5f}\n", a, w.particles.v[0].x() / v.x(),
+                     w.particles.omega[0].y() * R / v.x(), rv, rs);
+  }
+}
+
+void packing_sweep(const std::string& dir, bool quick) {
+  auto f = open_csv(dir, "packing.csv", "D_over_d,friction,seed,particles,fraction,correlation");
+  const std::vector<double> ratios = quick ? std::vector<double>{5, 10} : std::vector<double>{4, 5, 7, 10, 15, 20};
+  const std::vector<double> frictions = quick ? std::vector<double>{0.1} : std::vector<double>{0.0, 0.1, 0.3, 0.5};
+  for (double mu : frictions)
+    for (double ratio : ratios) {
+      if (mu != 0.1 && ratio > 10) continue;  // the friction series at the smaller sizes only
+      const auto r = pour_into_cylinder(ratio, 12.0, mu);
+      f << fmt::format("{},{},{},{},{:.5f},{:.5f}\n", ratio, mu, 1, r.particles, r.fraction, r.correlation);
+      f.flush();
+      std::fprintf(stderr, "packing D/d = %g, mu = %g: %.4f (correlation %.4f)\n", ratio, mu, r.fraction, r.correlation);
+    }
+}
+
+World bouncing_box() {
+  World w;
+  const double R = 0.002, rho = 2500, L = 0.03;
+  add_material(w, "m", rho, 5e7, 0.25);
+  hertz_everywhere(w, 1.0, 0.0);
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ()));
+  w.walls.push_back(plane(Vec3(0, 0, L), -Vec3::UnitZ()));
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX()));
+  w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX()));
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY()));
+  w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY()));
+  Rng rng(7);
+  for (int a = 0; a < 5; ++a)
+    for (int b = 0; b < 5; ++b)
+      for (int c = 0; c < 5; ++c)
+        w.particles.add_sphere(Vec3(0.003 + 0.006 * a, 0.003 + 0.006 * b, 0.003 + 0.006 * c), R, rho, 0,
+                               Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)));
+  return w;
+}
+
+void energy_trace(const std::string& dir) {
+  const double R = 0.002;
+  auto f = open_csv(dir, "energy.csv", "dt_over_rayleigh,time,kinetic,potential,elastic,total");
+  for (double frac : {0.05, 0.1, 0.2}) {
+    World x = bouncing_box();
+    x.initialize(frac * rayleigh_time(x.materials[0], R));
+    while (x.time() < 1.0) {
+      x.step();
+      if (x.steps() % 200 == 0) {
+        const Energy e = x.energy();
+        f << fmt::format("{},{:.6g},{:.9g},{:.9g},{:.9g},{:.12g}\n", frac, x.time(), e.kinetic + e.rotational,
+                         e.potential, e.elastic, e.kinetic + e.rotational + e.potential + e.elastic);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: pavedem_validate OUT_DIR [--quick]\n");
+    return 2;
+  }
+  const std::string dir = argv[1];
+  const bool quick = argc > 2 && std::string(argv[2]) == "--quick";
+  std::filesystem::create_directories(dir);
+  impact_curve(dir);
+  std::fprintf(stderr, "impact curve done\n");
+  restitution_sweep(dir);
+  std::fprintf(stderr, "restitution done\n");
+  oblique_sweep(dir);
+  std::fprintf(stderr, "oblique done\n");
+  energy_trace(dir);
+  std::fprintf(stderr, "energy done\n");
+  packing_sweep(dir, quick);
+  return 0;
+}
