@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The long validation runs behind docs/validation.md (about 30 minutes on 2 cores): writes the tables to
-# validation/ and the figures to docs/img/. `--quick` runs a reduced packing sweep.
+# The long validation runs behind docs/validation.md (about 15 minutes on one core): writes the tables to
+# docs/data/ and the figures to docs/img/. `--quick` runs a reduced packing sweep.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install.sh
-out=${VALIDATION_OUT:-validation}
+out=${VALIDATION_OUT:-docs/data}
 ./build/tests/pavedem_validate "$out" "$@"
 /usr/bin/python3 scripts/plot_validation.py "$out" docs/img
