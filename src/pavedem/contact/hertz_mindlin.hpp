@@ -2,12 +2,15 @@
 // as in LIGGGHTS and EDEM (shared/reference/physics.md, "Hertz-Mindlin").
 #pragma once
 
-#include "pavedem/contact/law.hpp"
+#include <cmath>
+
+#include "pavedem/contact/pair_kernel.hpp"
 #include "pavedem/contact/restitution.hpp"
+#include "pavedem/contact/tangential.hpp"
 
 namespace pavedem {
 
-class HertzMindlinLaw : public ContactLaw {
+class HertzMindlinLaw final : public ContactLawImpl<HertzMindlinLaw> {
  public:
   struct Params {
     double youngs_eff = 0.0;   ///< E*, Pa
@@ -24,12 +27,39 @@ class HertzMindlinLaw : public ContactLaw {
   int history_size() const override { return 3; }
   /// Rayleigh time of the smallest particle.
   double critical_time_step(const Material& particle, double radius, double mass) const override;
-  void compute(const ContactKinematics& k, double* history, ContactResult& out) const override;
   const Params& params() const { return p_; }
 
- protected:
+  void evaluate(const ContactKinematics& k, double* h, ContactResult& out) const {
+    if (k.overlap <= 0.0) {
+      h[0] = h[1] = h[2] = 0.0;
+      out = ContactResult{};
+      return;
+    }
+    const double a = std::sqrt(k.radius_eff * k.overlap);  // contact radius
+    const double sn = 2.0 * p_.youngs_eff * a;
+    const double st = 8.0 * p_.shear_eff * a;
+    const double vn = k.normal.dot(k.rel_velocity);  // > 0 approaching
+    const double fe = (4.0 / 3.0) * p_.youngs_eff * a * k.overlap;  // (4/3) E* sqrt(R*) delta^{3/2}
+    const double root_snm = std::sqrt(sn * k.mass_eff);
+    const double cn = damp_ * root_snm;  // c_H sqrt(S_n m*)
+    double fn = fe + cn * vn;
+    if (fn < 0.0) fn = 0.0;
+    const double ct = cn * shear_ratio_;  // c_H sqrt(S_t m*), with S_t / S_n = 4 G* / E*
+    double et = 0.0;
+    const Vec3 ft = tangential_force(k.normal, k.rel_velocity, st, ct, p_.friction * fn, k.dt, h, et);
+    out.force = -fn * k.normal + ft;
+    out.torque = Vec3::Zero();
+    out.normal_force = fn;
+    out.stiffness = sn;
+    out.damping = cn;
+    out.energy = 0.4 * fe * k.overlap + et;  // (8/15) E* sqrt(R*) delta^{5/2}
+    out.active = true;
+  }
+
+ private:
   Params p_;
-  double damp_;  ///< c_H of the damping force c_H sqrt(S m*) v (normal and tangential), >= 0
+  double damp_;         ///< c_H of the damping force c_H sqrt(S m*) v (normal and tangential), >= 0
+  double shear_ratio_;  ///< sqrt(S_t / S_n) = sqrt(4 G* / E*)
 };
 
 }  // namespace pavedem

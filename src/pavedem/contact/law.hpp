@@ -4,6 +4,7 @@
 // neighbour-list rebuilds. Adding a law means one class and one line in contact/registry.cpp (docs/architecture.md).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -34,7 +35,31 @@ struct ContactResult {
   double stiffness = 0.0;            ///< tangent normal stiffness dF_n/d(overlap), N/m (servo gains, checks)
   double damping = 0.0;              ///< normal viscous coefficient dF_n/d(v_n), N s/m (servo gains)
   double energy = 0.0;               ///< elastic energy stored in the contact's springs, J
-  bool active = false;               ///< true while the contact carries load
+  bool active = false;               ///< true while the contact carries load; false implies zero force and torque
+};
+
+/// The particle-particle contacts of one step, as flat arrays (world/contacts.hpp), for a law's batch kernel.
+/// `active` per contact: 0 = never evaluated since its history was cleared (all results zero), 1 = carrying load,
+/// 2 = evaluated but not carrying load (results zero, history may hold state).
+struct PairBatch {
+  const Vec3* x;
+  const Vec3* v;
+  const Vec3* omega;
+  const double* radius;
+  const double* mass;
+  const std::uint32_t* i;
+  const std::uint32_t* j;
+  double* history;
+  int stride;
+  Vec3* force;
+  Vec3* torque_i;
+  Vec3* torque_j;
+  double* normal_force;
+  double* stiffness;
+  double* damping;
+  double* energy;
+  std::uint8_t* active;
+  double dt;
 };
 
 struct LawContext {
@@ -56,6 +81,10 @@ class ContactLaw {
   virtual double critical_time_step(const Material& particle, double radius, double mass) const = 0;
   /// The force of one contact. `history` points at history_size() doubles owned by this contact.
   virtual void compute(const ContactKinematics& k, double* history, ContactResult& out) const = 0;
+  /// Evaluates the particle-particle contacts [begin, end) of `b`, which all use this law. The default calls
+  /// compute() through the virtual table for each; laws derived from ContactLawImpl get the same loop with their
+  /// evaluate() inlined (contact/pair_kernel.hpp).
+  virtual void pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const;
 };
 
 inline constexpr int kMaxHistory = 8;

@@ -2,12 +2,15 @@
 // (shared/reference/physics.md, "Linear spring-dashpot"). Damping from the coefficient of restitution.
 #pragma once
 
-#include "pavedem/contact/law.hpp"
+#include <cmath>
+
+#include "pavedem/contact/pair_kernel.hpp"
 #include "pavedem/contact/restitution.hpp"
+#include "pavedem/contact/tangential.hpp"
 
 namespace pavedem {
 
-class LinearLaw final : public ContactLaw {
+class LinearLaw final : public ContactLawImpl<LinearLaw> {
  public:
   struct Params {
     double kn = 0.0;           ///< normal stiffness, N/m
@@ -21,12 +24,34 @@ class LinearLaw final : public ContactLaw {
   int history_size() const override { return 3; }
   /// sqrt(m / k_n) of the smallest particle (PFC's convention; a contact lasts about 2.2 of these).
   double critical_time_step(const Material& particle, double radius, double mass) const override;
-  void compute(const ContactKinematics& k, double* history, ContactResult& out) const override;
   const Params& params() const { return p_; }
+
+  void evaluate(const ContactKinematics& k, double* h, ContactResult& out) const {
+    if (k.overlap <= 0.0) {
+      h[0] = h[1] = h[2] = 0.0;
+      out = ContactResult{};
+      return;
+    }
+    const double vn = k.normal.dot(k.rel_velocity);  // > 0 approaching
+    const double sqrt_m = std::sqrt(k.mass_eff);
+    const double cn = cn_factor_ * sqrt_m;  // 2 zeta sqrt(m* kn)
+    double fn = p_.kn * k.overlap + cn * vn;
+    if (fn < 0.0) fn = 0.0;  // no tension
+    double et = 0.0;
+    const Vec3 ft = tangential_force(k.normal, k.rel_velocity, p_.kt, ct_factor_ * sqrt_m, p_.friction * fn, k.dt, h, et);
+    out.force = -fn * k.normal + ft;
+    out.torque = Vec3::Zero();
+    out.normal_force = fn;
+    out.stiffness = p_.kn;
+    out.damping = cn;
+    out.energy = 0.5 * p_.kn * k.overlap * k.overlap + et;
+    out.active = true;
+  }
 
  private:
   Params p_;
-  double zeta_;  ///< damping ratio from restitution (normal and tangential)
+  double cn_factor_;  ///< 2 zeta sqrt(kn): normal damping = cn_factor sqrt(m*)
+  double ct_factor_;  ///< 2 zeta sqrt(kt)
 };
 
 }  // namespace pavedem

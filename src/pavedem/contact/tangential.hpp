@@ -13,7 +13,7 @@ namespace pavedem {
 /// `xi` is first rotated into the current tangent plane (keeping its length), then incremented by v_t dt.
 /// When the trial force exceeds the cap, the force is scaled to the cap and xi reset to match (sliding).
 /// `energy` receives the elastic energy 0.5 kt |xi|^2.
-inline Vec3 tangential_force(const Vec3& n, const Vec3& v_rel, double kt, double ct, double cap, double dt,
+[[gnu::always_inline]] inline Vec3 tangential_force(const Vec3& n, const Vec3& v_rel, double kt, double ct, double cap, double dt,
                              double* xi_store, double& energy) {
   Vec3 xi(xi_store[0], xi_store[1], xi_store[2]);
   const Vec3 vt = v_rel - n * n.dot(v_rel);

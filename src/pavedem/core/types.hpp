@@ -32,4 +32,14 @@ inline Quat rotation_from_vector(const Vec3& theta) {
   return Quat(Eigen::AngleAxisd(angle, theta / angle));
 }
 
+/// The same rotation, without trigonometry for the small angles of one time step: below 1e-3 rad the series
+/// cos(a/2) = 1 - a^2/8 + a^4/384, sin(a/2)/a = 1/2 - a^2/48 + a^4/3840 are exact to double precision.
+inline Quat small_rotation(const Vec3& theta) {
+  const double a2 = theta.squaredNorm();
+  if (a2 > 1e-6) return rotation_from_vector(theta);
+  const double c = 1.0 - a2 / 8.0 + a2 * a2 / 384.0;
+  const double s = 0.5 - a2 / 48.0 + a2 * a2 / 3840.0;
+  return Quat(c, s * theta.x(), s * theta.y(), s * theta.z());
+}
+
 }  // namespace pavedem

@@ -177,6 +177,7 @@ RunSummary run_scene(Scene& scene, const RunOptions& options) {
   j["neighbor_rebuilds"] = world.rebuilds();
   j["skin"] = world.skin();
   j["contacts_final"] = world.active_contacts();
+  j["contact_candidates_final"] = world.particle_contacts().size() + world.wall_contacts().size();
   const Energy e = world.energy();
   j["energy_final"] = {{"kinetic", e.kinetic}, {"rotational", e.rotational}, {"potential", e.potential},
                        {"elastic", e.elastic}};

@@ -36,6 +36,8 @@ void ContactSet::adopt(const std::vector<PairKey>& keys) {
   i.resize(n);
   j.resize(n);
   history.assign(n * stride, 0.0);
+  std::swap(old_active_, active);
+  active.assign(n, 0);
   std::size_t o = 0;
   const std::size_t no = old_i_.size();
   for (std::size_t k = 0; k < n; ++k) {
@@ -43,8 +45,11 @@ void ContactSet::adopt(const std::vector<PairKey>& keys) {
     j[k] = key_second(keys[k]);
     // Both lists are sorted by (i, j): advance the old one to this key.
     while (o < no && pair_key(old_i_[o], old_j_[o]) < keys[k]) ++o;
-    if (o < no && old_i_[o] == i[k] && old_j_[o] == j[k] && stride > 0)
-      std::copy_n(&old_history_[o * stride], stride, &history[k * stride]);
+    if (o < no && old_i_[o] == i[k] && old_j_[o] == j[k]) {
+      // A surviving pair keeps its history and its state (0/1/2); its results are recomputed before use.
+      if (stride > 0) std::copy_n(&old_history_[o * stride], stride, &history[k * stride]);
+      active[k] = old_active_[o];
+    }
   }
   law.resize(n);
   force.assign(n, Vec3::Zero());
@@ -54,7 +59,6 @@ void ContactSet::adopt(const std::vector<PairKey>& keys) {
   stiffness.assign(n, 0.0);
   damping.assign(n, 0.0);
   energy.assign(n, 0.0);
-  active.assign(n, 0);
 }
 
 }  // namespace pavedem

@@ -48,7 +48,7 @@ struct ContactSet {
   std::vector<double> stiffness;     ///< N/m
   std::vector<double> damping;       ///< N s/m
   std::vector<double> energy;        ///< J
-  std::vector<std::uint8_t> active;
+  std::vector<std::uint8_t> active;  ///< 0 clean, 1 carrying load, 2 evaluated without load (see PairBatch)
 
   std::size_t size() const { return i.size(); }
   /// Replaces the pairs by `keys` (sorted), keeping the history of pairs present before and zeroing new ones.
@@ -57,6 +57,7 @@ struct ContactSet {
  private:
   std::vector<std::uint32_t> old_i_, old_j_;
   std::vector<double> old_history_;
+  std::vector<std::uint8_t> old_active_;
 };
 
 }  // namespace pavedem

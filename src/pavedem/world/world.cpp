@@ -165,47 +165,25 @@ void World::compute_forces() {
   const auto& laws = interactions.laws();
   const double dt = dt_;
 
-  // Particle-particle contacts, each independent.
+  // Particle-particle contacts, each independent. Every thread takes one contiguous block of contacts and hands
+  // each run of contacts that share a law to that law's batch kernel (one virtual call per run).
   const std::size_t npp = pp_.size();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::size_t k = 0; k < npp; ++k) {
-    const std::uint32_t i = pp_.i[k], j = pp_.j[k];
-    const ContactLaw& law = *laws[pp_.law[k]];
-    double* hist = pp_.history.data() + k * pp_.stride;
-    const Vec3 d = P.x[j] - P.x[i];
-    const double ri = P.radius[i], rj = P.radius[j];
-    const double reach = ri + rj + law.reach();
-    const double dist2 = d.squaredNorm();
-    if (dist2 >= reach * reach) {
-      std::fill_n(hist, pp_.stride, 0.0);
-      pp_.force[k].setZero();
-      pp_.torque_i[k].setZero();
-      pp_.torque_j[k].setZero();
-      pp_.normal_force[k] = pp_.stiffness[k] = pp_.damping[k] = pp_.energy[k] = 0.0;
-      pp_.active[k] = 0;
-      continue;
+  const PairBatch batch{P.x.data(),         P.v.data(),          P.omega.data(),    P.radius.data(),
+                        P.mass.data(),      pp_.i.data(),        pp_.j.data(),      pp_.history.data(),
+                        pp_.stride,         pp_.force.data(),    pp_.torque_i.data(), pp_.torque_j.data(),
+                        pp_.normal_force.data(), pp_.stiffness.data(), pp_.damping.data(), pp_.energy.data(),
+                        pp_.active.data(),  dt};
+#pragma omp parallel if (n > kParallelMin)
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t end = npp * (t + 1) / nt;
+    for (std::size_t a = npp * t / nt; a < end;) {
+      std::size_t e = a + 1;
+      while (e < end && pp_.law[e] == pp_.law[a]) ++e;
+      laws[pp_.law[a]]->pair_batch(batch, a, e);
+      a = e;
     }
-    const double dist = std::sqrt(dist2);
-    ContactKinematics kin;
-    kin.normal = d / dist;
-    kin.overlap = ri + rj - dist;
-    const double li = ri - 0.5 * kin.overlap, lj = rj - 0.5 * kin.overlap;  // lever arms to the contact point
-    kin.rel_velocity = (P.v[i] + P.omega[i].cross(li * kin.normal)) - (P.v[j] + P.omega[j].cross(-lj * kin.normal));
-    kin.rel_omega = P.omega[i] - P.omega[j];
-    kin.radius_eff = ri * rj / (ri + rj);
-    kin.mass_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
-    kin.dt = dt;
-    ContactResult res;
-    law.compute(kin, hist, res);
-    const Vec3 arm_f = kin.normal.cross(res.force);
-    pp_.force[k] = res.force;
-    pp_.torque_i[k] = li * arm_f + res.torque;
-    pp_.torque_j[k] = lj * arm_f - res.torque;
-    pp_.normal_force[k] = res.normal_force;
-    pp_.stiffness[k] = res.stiffness;
-    pp_.damping[k] = res.damping;
-    pp_.energy[k] = res.energy;
-    pp_.active[k] = res.active;
   }
 
   // Particle-wall contacts.
@@ -219,12 +197,14 @@ void World::compute_forces() {
     ContactKinematics kin;
     const double ri = P.radius[i];
     if (!w.probe(P.x[i], ri, law.reach(), kin.overlap, kin.normal)) {
-      std::fill_n(hist, pw_.stride, 0.0);
-      pw_.force[k].setZero();
-      pw_.torque_i[k].setZero();
-      pw_.torque_j[k].setZero();
-      pw_.normal_force[k] = pw_.stiffness[k] = pw_.damping[k] = pw_.energy[k] = 0.0;
-      pw_.active[k] = 0;
+      if (pw_.active[k]) {
+        std::fill_n(hist, pw_.stride, 0.0);
+        pw_.force[k].setZero();
+        pw_.torque_i[k].setZero();
+        pw_.torque_j[k].setZero();
+        pw_.normal_force[k] = pw_.stiffness[k] = pw_.damping[k] = pw_.energy[k] = 0.0;
+        pw_.active[k] = 0;
+      }
       continue;
     }
     const double li = ri - 0.5 * kin.overlap;
@@ -243,7 +223,7 @@ void World::compute_forces() {
     pw_.stiffness[k] = res.stiffness;
     pw_.damping[k] = res.damping;
     pw_.energy[k] = res.energy;
-    pw_.active[k] = res.active;
+    pw_.active[k] = res.active ? 1 : 2;
   }
 
   // Per-particle sums in a fixed order (contact order), so the result is the same for any thread count.
@@ -256,6 +236,7 @@ void World::compute_forces() {
     for (std::uint32_t s = adj_start_[p]; s < adj_start_[p + 1]; ++s) {
       const std::uint32_t e = adj_[s];
       const std::size_t k = e >> 1;
+      if (pp_.active[k] != 1) continue;  // not carrying load: zero force and torque
       if (e & 1u) {
         f -= pp_.force[k];
         t += pp_.torque_j[k];
@@ -265,6 +246,7 @@ void World::compute_forces() {
       }
     }
     for (std::uint32_t k = wall_start_[p]; k < wall_start_[p + 1]; ++k) {
+      if (pw_.active[k] != 1) continue;
       f += pw_.force[k];
       t += pw_.torque_i[k];
     }
@@ -292,7 +274,7 @@ void World::compute_forces() {
     w.contacts = 0;
   }
   for (std::size_t k = 0; k < npw; ++k) {
-    if (!pw_.active[k]) continue;
+    if (pw_.active[k] != 1) continue;
     Wall& w = walls[pw_.j[k]];
     w.force -= pw_.force[k];
     w.torque += pw_.torque_j[k];
@@ -341,7 +323,7 @@ void World::step() {
 #pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (std::size_t p = 0; p < n; ++p) {
     P.x[p] += dt_ * P.v[p];
-    P.q[p] = (rotation_from_vector(dt_ * P.omega[p]) * P.q[p]).normalized();
+    P.q[p] = (small_rotation(dt_ * P.omega[p]) * P.q[p]).normalized();
   }
   for (Wall& w : walls)
     for (MotionComponent& m : w.motion.components)
@@ -357,8 +339,8 @@ void World::step() {
 
 std::size_t World::active_contacts() const {
   std::size_t c = 0;
-  for (auto a : pp_.active) c += a;
-  for (auto a : pw_.active) c += a;
+  for (auto a : pp_.active) c += a == 1;
+  for (auto a : pw_.active) c += a == 1;
   return c;
 }
 
