@@ -321,3 +321,44 @@ TEST(Walls, CylinderMouldHoldsARestingColumn) {
   EXPECT_LT(e.kinetic, 1e-6 * weight * 0.01);
   EXPECT_NEAR(w.walls[0].force.z() + w.walls[1].force.z(), -weight, 1e-3 * weight);
 }
+
+TEST(Determinism, SpatialSortingDoesNotChangeThePhysics) {
+  // Particles are renumbered along a Morton curve at rebuilds; contact history follows its pair, mirrored where i
+  // and j swap. Summation order changes, so results agree to round-off, not bit for bit (measured 5e-15 m after
+  // 1000 steps; a pour is chaotic, so round-off grows later on); a lost or unmirrored tangential spring would
+  // show at once on this frictional bed.
+  auto run = [](int sort_every) {
+    World w;
+    w.settings.sort_every = sort_every;
+    w.settings.sort_min_particles = 100;
+    w.settings.skin = 5e-5;  // frequent rebuilds, so frequent renumbering
+    add_material(w, "m", 2500, 5e7, 0.25);
+    hertz_everywhere(w, 0.5, 0.5);
+    const double L = 0.03;
+    w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ()));
+    w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX()));
+    w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX()));
+    w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY()));
+    w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY()));
+    Rng rng(9);
+    FillRegion box;
+    box.max = Vec3(L, L, 0.012);
+    const std::vector<double> r(400, 0.0012);
+    for (const auto& p : random_fill(box, r, {}, {}, rng)) w.particles.add_sphere(p, 0.0012, 2500, 0, Vec3(0.2, 0, -0.3));
+    w.initialize(0.2 * w.critical_time_step());
+    for (int s = 0; s < 1000; ++s) w.step();
+    return w;
+  };
+  const World a = run(1), b = run(0);
+  EXPECT_GT(a.sorts(), 100u);
+  EXPECT_EQ(b.sorts(), 0u);
+  ASSERT_GT(a.active_contacts(), 150u);
+  double worst = 0.0;
+  for (std::int64_t id = 0; id < static_cast<std::int64_t>(a.particles.size()); ++id) {
+    const auto ia = a.index_of_id(id), ib = b.index_of_id(id);
+    ASSERT_EQ(a.particles.id[ia], id);
+    worst = std::max(worst, (a.particles.x[ia] - b.particles.x[ib]).norm());
+    worst = std::max(worst, (a.particles.omega[ia] - b.particles.omega[ib]).norm() * 1e-3);
+  }
+  EXPECT_LT(worst, 1e-9);
+}

@@ -74,6 +74,12 @@ class ContactLaw {
   virtual std::string_view name() const = 0;
   /// Number of doubles of per-contact history this law keeps (0..kMaxHistory). Zeroed when a contact is new.
   virtual int history_size() const = 0;
+  /// Rewrites this law's history of a contact for the pair seen the other way round (i and j exchanged), which
+  /// happens when particles are renumbered. Default: the first three values are a world-frame vector defined
+  /// relative to i (the tangential spring) and change sign; a law with other history overrides this.
+  virtual void mirror_history(double* history) const {
+    if (history_size() >= 3) history[0] = -history[0], history[1] = -history[1], history[2] = -history[2];
+  }
   /// How far past touching (m, a gap) the law still acts; the neighbour search includes it.
   virtual double reach() const { return 0.0; }
   /// Critical time step (s) for a contact of the smallest particle that can take part in it: `particle` is that

@@ -132,16 +132,32 @@ std::string polydata(std::size_t npoints, const std::string& points, const std::
 void write_particles_vtp(const std::string& path, const World& world) {
   const Particles& P = world.particles;
   const std::size_t n = P.size();
-  std::vector<std::int64_t> conn(n), offs(n);
-  for (std::size_t i = 0; i < n; ++i) conn[i] = static_cast<std::int64_t>(i), offs[i] = static_cast<std::int64_t>(i + 1);
-  std::vector<std::int32_t> mat(P.material.begin(), P.material.end());
+  // Points in id order, whatever order the particles are stored in.
+  std::vector<std::size_t> at(n);
+  for (std::size_t id = 0; id < n; ++id) at[id] = world.index_of_id(static_cast<std::int64_t>(id));
+  auto gather3 = [&](const std::vector<Vec3>& v) {
+    std::vector<double> out(3 * n);
+    for (std::size_t k = 0; k < n; ++k)
+      for (int c = 0; c < 3; ++c) out[3 * k + c] = v[at[k]][c];
+    return out;
+  };
+  std::vector<std::int64_t> conn(n), offs(n), ids(n);
+  std::vector<double> radius(n);
+  std::vector<std::int32_t> mat(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    conn[k] = static_cast<std::int64_t>(k);
+    offs[k] = static_cast<std::int64_t>(k + 1);
+    ids[k] = P.id[at[k]];
+    radius[k] = P.radius[at[k]];
+    mat[k] = P.material[at[k]];
+  }
   std::string pd;
-  pd += data_array("Float64", "radius", 1, P.radius);
-  pd += data_array("Int64", "id", 1, P.id);
-  pd += data_array("Float64", "velocity", 3, flatten(P.v));
-  pd += data_array("Float64", "angular_velocity", 3, flatten(P.omega));
+  pd += data_array("Float64", "radius", 1, radius);
+  pd += data_array("Int64", "id", 1, ids);
+  pd += data_array("Float64", "velocity", 3, gather3(P.v));
+  pd += data_array("Float64", "angular_velocity", 3, gather3(P.omega));
   pd += data_array("Int32", "material", 1, mat);
-  const std::string pts = data_array("Float64", "Points", 3, flatten(P.x));
+  const std::string pts = data_array("Float64", "Points", 3, gather3(P.x));
   const std::string verts = data_array("Int64", "connectivity", 1, conn) + data_array("Int64", "offsets", 1, offs);
   write_atomic(path, polydata(n, pts, pd, n, verts, 0, ""));
 }

@@ -31,13 +31,7 @@ class Recorder {
       particles_ = CsvWriter(dir + "/particles.csv", "time,id,x,y,z,vx,vy,vz,wx,wy,wz");
     energy_ = CsvWriter(dir + "/energy.csv", "time,kinetic,rotational,potential,elastic");
     walls_ = CsvWriter(dir + "/walls.csv", "time,wall,fx,fy,fz,x,y,z,tx,ty,tz,contacts");
-    if (!scene.output.particle_ids.empty()) {
-      // Output ids -> particle indices.
-      const auto& id = scene.world.particles.id;
-      for (std::int64_t want : scene.output.particle_ids)
-        for (std::size_t p = 0; p < id.size(); ++p)
-          if (id[p] == want) selected_.push_back(p);
-    }
+    selected_ = scene.output.particle_ids;
   }
 
   void sample(const World& w) {
@@ -50,10 +44,11 @@ class Recorder {
                        P.id[p], P.x[p].x(), P.x[p].y(), P.x[p].z(), P.v[p].x(), P.v[p].y(), P.v[p].z(),
                        P.omega[p].x(), P.omega[p].y(), P.omega[p].z());
       };
+      // Rows in id order; particles may be stored in another order (World::spatial_sort).
       if (selected_.empty())
-        for (std::size_t p = 0; p < P.size(); ++p) row(p);
+        for (std::size_t id = 0; id < P.size(); ++id) row(w.index_of_id(static_cast<std::int64_t>(id)));
       else
-        for (std::size_t p : selected_) row(p);
+        for (std::int64_t id : selected_) row(w.index_of_id(id));
       particles_.write(rows);
       particles_.flush();
     }
@@ -90,7 +85,7 @@ class Recorder {
   const Scene& scene_;
   std::string dir_;
   CsvWriter particles_, energy_, walls_;
-  std::vector<std::size_t> selected_;
+  std::vector<std::int64_t> selected_;  // ids; empty = all
   std::vector<std::pair<double, std::string>> vtk_, walls_vtk_;
 };
 

@@ -84,11 +84,6 @@ void apply_override(toml::table& root, const std::string& spec) {
 
 // ---- sections ---------------------------------------------------------------------------------------------------
 
-std::vector<Section> array_sections(const toml::table& root, const std::string& key, Diagnostics& diag) {
-  Section top(&root, "", diag);
-  return top.subs(key);
-}
-
 int material_ref(Section& s, const std::string& key, const World& world, bool required = true) {
   auto name = s.string(key);
   if (!name) {

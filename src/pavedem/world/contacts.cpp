@@ -1,6 +1,7 @@
 #include "pavedem/world/contacts.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace pavedem {
 
@@ -26,6 +27,34 @@ double InteractionTable::max_reach() const {
   double r = 0.0;
   for (const auto& l : laws_) r = std::max(r, l->reach());
   return r;
+}
+
+void ContactSet::renumber(const std::vector<std::uint32_t>& new_index, bool both, const InteractionTable& table) {
+  const std::size_t n = i.size();
+  std::vector<std::pair<PairKey, std::uint32_t>> order(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::uint32_t a = new_index[i[k]], b = both ? new_index[j[k]] : j[k];
+    if (both && a > b) {
+      std::swap(a, b);
+      if (law[k] >= 0 && stride > 0) table.laws()[law[k]]->mirror_history(&history[k * stride]);
+    }
+    order[k] = {pair_key(a, b), static_cast<std::uint32_t>(k)};
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<double> h(history.size());
+  std::vector<std::uint8_t> act(n);
+  std::vector<std::int16_t> lw(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t o = order[k].second;
+    i[k] = key_first(order[k].first);
+    j[k] = key_second(order[k].first);
+    if (stride > 0) std::copy_n(&history[o * stride], stride, &h[k * stride]);
+    act[k] = active[o];
+    lw[k] = law[o];
+  }
+  history.swap(h);
+  active.swap(act);
+  law.swap(lw);
 }
 
 void ContactSet::adopt(const std::vector<PairKey>& keys) {

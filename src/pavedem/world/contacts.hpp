@@ -53,6 +53,9 @@ struct ContactSet {
   std::size_t size() const { return i.size(); }
   /// Replaces the pairs by `keys` (sorted), keeping the history of pairs present before and zeroing new ones.
   void adopt(const std::vector<PairKey>& keys);
+  /// Renames particles after a reordering: particle p becomes new_index[p]. For particle pairs (`both` true) a pair
+  /// whose order flips has its history mirrored by its law; the list is re-sorted by the new keys.
+  void renumber(const std::vector<std::uint32_t>& new_index, bool both, const InteractionTable& laws);
 
  private:
   std::vector<std::uint32_t> old_i_, old_j_;

@@ -81,11 +81,70 @@ void World::initialize(double dt) {
     skin_ = particles.size() ? 0.1 * 2.0 * rs / static_cast<double>(particles.size()) : 1e-3;
   }
   for (Wall& w : walls) w.update_pose(time_);
+  index_of_id_.assign(particles.size(), 0);
+  for (std::size_t p = 0; p < particles.size(); ++p) index_of_id_[particles.id[p]] = static_cast<std::uint32_t>(p);
   rebuild_lists();
   compute_forces();
 }
 
+namespace {
+/// Interleaves the low 21 bits of v with two zero bits between each.
+std::uint64_t spread3(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffull;
+  v = (v | v << 16) & 0x1f0000ff0000ffull;
+  v = (v | v << 8) & 0x100f00f00f00f00full;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ull;
+  v = (v | v << 2) & 0x1249249249249249ull;
+  return v;
+}
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+  v.swap(out);
+}
+}  // namespace
+
+void World::spatial_sort() {
+  Particles& P = particles;
+  const std::size_t n = P.size();
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  double rs = 0.0;
+  for (std::size_t p = 0; p < n; ++p) lo = lo.cwiseMin(P.x[p]), rs += P.radius[p];
+  const double h = 2.0 * rs / static_cast<double>(n);  // one mean diameter per Morton cell
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> code(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    const Vec3 c = (P.x[p] - lo) / h;
+    code[p] = {spread3(static_cast<std::uint64_t>(c.x())) | spread3(static_cast<std::uint64_t>(c.y())) << 1 |
+                   spread3(static_cast<std::uint64_t>(c.z())) << 2,
+               static_cast<std::uint32_t>(p)};
+  }
+  std::sort(code.begin(), code.end());  // ties broken by the old index: deterministic
+  std::vector<std::uint32_t> order(n), new_index(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = code[k].second, new_index[code[k].second] = static_cast<std::uint32_t>(k);
+  permute(P.x, order);
+  permute(P.v, order);
+  permute(P.omega, order);
+  permute(P.force, order);
+  permute(P.torque, order);
+  permute(P.q, order);
+  permute(P.radius, order);
+  permute(P.mass, order);
+  permute(P.inertia, order);
+  permute(P.material, order);
+  permute(P.id, order);
+  for (std::size_t p = 0; p < n; ++p) index_of_id_[P.id[p]] = static_cast<std::uint32_t>(p);
+  pp_.renumber(new_index, true, interactions);
+  pw_.renumber(new_index, false, interactions);
+  ++sorts_;
+}
+
 void World::rebuild_lists() {
+  if (settings.sort_every > 0 && particles.size() >= settings.sort_min_particles &&
+      rebuilds_ % static_cast<std::uint64_t>(settings.sort_every) == 0)
+    spatial_sort();
   const double reach = interactions.max_reach();
   const double extra = reach + skin_;
   search_.particle_pairs(settings.neighbor, particles.x, particles.radius, extra, keys_);

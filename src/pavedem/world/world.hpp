@@ -28,6 +28,10 @@ struct WorldSettings {
   double viscous_damping = 0.0;  ///< global viscous damping rate, 1/s (F -= c m v, T -= c I omega)
   double skin = 0.0;             ///< Verlet skin, m; 0 = 0.1 x the mean particle diameter
   NeighborMethod neighbor = NeighborMethod::Cells;
+  /// Renumber particles along a Morton (Z-order) curve every this many neighbour-list rebuilds, so that particles
+  /// close in space are close in memory; 0 = never. Only for more than `sort_min_particles` particles.
+  int sort_every = 20;
+  std::size_t sort_min_particles = 2048;
 };
 
 struct Energy {
@@ -68,6 +72,9 @@ class World {
   Energy energy() const;
   /// Throws SimulationError naming the first particle with a non-finite position or velocity.
   void check_finite() const;
+  /// Current index of the particle with output id `id` (particles are renumbered in memory, ids never change).
+  std::uint32_t index_of_id(std::int64_t id) const { return index_of_id_[static_cast<std::size_t>(id)]; }
+  std::uint64_t sorts() const { return sorts_; }
 
  private:
   void rebuild_lists();
@@ -76,9 +83,11 @@ class World {
   void half_kick();
   void update_servos();
   void build_adjacency();
+  void spatial_sort();
 
   double time_ = 0.0, dt_ = 0.0, skin_ = 0.0;
-  std::uint64_t steps_ = 0, rebuilds_ = 0;
+  std::uint64_t steps_ = 0, rebuilds_ = 0, sorts_ = 0;
+  std::vector<std::uint32_t> index_of_id_;
   NeighborSearch search_;
   std::vector<PairKey> keys_;
   ContactSet pp_, pw_;
