@@ -22,3 +22,9 @@ TEST(Packing, EqualSpheresInACylinderFollowBenyahiaONeill) {
   EXPECT_NEAR(wide.fraction, wide.correlation, 0.02) << "D/d = 10, correlation " << wide.correlation;
   EXPECT_GT(wide.fraction, narrow.fraction + 0.01);
 }
+
+TEST(Packing, EqualSpheresInAWideCylinderDOverD20) {
+  // The upper end of seed 004's range: 4320 spheres; the wall effect has nearly gone (correlation 0.606).
+  const auto r = pour_into_cylinder(20.0);
+  EXPECT_NEAR(r.fraction, r.correlation, 0.02) << "D/d = 20, correlation " << r.correlation;
+}
