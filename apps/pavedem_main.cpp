@@ -1,5 +1,5 @@
 // The pavedem command line: `pavedem run SCENE.toml`, `pavedem check SCENE.toml`.
-// Exit codes: 0 success, 2 bad input, 3 the simulation failed, 1 any other error.
+// Exit codes: 0 success, 2 bad input, 3 the simulation failed, 4 interrupted (checkpoint written), 1 any other error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(PAVEDEM_VERSION));
   app.require_subcommand(1);
 
-  std::string scene_path, out_dir;
+  std::string scene_path, out_dir, run_dir, checkpoint_every;
   int threads = 0;
   std::vector<std::string> overrides;
 
@@ -22,6 +22,13 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "run folder (default: runs/<scene name>)");
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
   run->add_option("--set", overrides, "override a scene key, e.g. --set simulation.duration=0.5")->take_all();
+  run->add_option("--checkpoint-every", checkpoint_every,
+                  "write a checkpoint every so many simulated seconds (0.05) or wall minutes (10min)");
+
+  CLI::App* resume = app.add_subcommand("resume", "continue a run from the checkpoint in its run folder");
+  resume->add_option("run_dir", run_dir, "run folder holding checkpoint.bin")->required();
+  resume->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  resume->add_option("--checkpoint-every", checkpoint_every, "as for run");
 
   CLI::App* check = app.add_subcommand("check", "validate a scene and print what would run");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -34,27 +41,37 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
 
+  auto report = [](const pavedem::io::RunSummary& sum, const std::string& dir) {
+    std::fputs(fmt::format("pavedem: {} particles, {} steps, {:.6g} s simulated in {:.3f} s ({:.3e} particle-steps/s); "
+                           "results in {}\n",
+                           sum.particles, sum.steps, sum.simulated_seconds, sum.wall_seconds,
+                           sum.particle_steps_per_second, dir)
+                   .c_str(),
+               stderr);
+  };
   try {
+    pavedem::io::RunOptions opt;
+    opt.threads = threads;
+    if (!checkpoint_every.empty()) pavedem::io::parse_checkpoint_every(checkpoint_every, opt);
+    if (resume->parsed()) {
+      report(pavedem::io::resume_run(run_dir, opt), run_dir);
+      return 0;
+    }
     pavedem::io::Scene scene = pavedem::io::load_scene(scene_path, overrides);
     if (check->parsed()) {
       std::fputs(pavedem::io::describe(scene).c_str(), stdout);
       std::puts("ok");
       return 0;
     }
-    pavedem::io::RunOptions opt;
     opt.out_dir = out_dir.empty() ? "runs/" + std::filesystem::path(scene_path).stem().string() : out_dir;
-    opt.threads = threads;
-    const auto sum = pavedem::io::run_scene(scene, opt);
-    std::fputs(fmt::format("pavedem: {} particles, {} steps, {:.6g} s simulated in {:.3f} s ({:.3e} particle-steps/s); "
-                           "results in {}\n",
-                           sum.particles, sum.steps, sum.simulated_seconds, sum.wall_seconds,
-                           sum.particle_steps_per_second, opt.out_dir)
-                   .c_str(),
-               stderr);
+    report(pavedem::io::run_scene(scene, opt), opt.out_dir);
     return 0;
   } catch (const pavedem::InputError& e) {
     std::fprintf(stderr, "pavedem: error: %s\n", e.what());
     return 2;
+  } catch (const pavedem::InterruptedError& e) {
+    std::fprintf(stderr, "pavedem: %s\n", e.what());
+    return 4;
   } catch (const pavedem::SimulationError& e) {
     std::fprintf(stderr, "pavedem: simulation failed: %s\n", e.what());
     return 3;

@@ -23,6 +23,11 @@ struct SimulationError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The run was stopped by a signal after writing a checkpoint: exit code 4.
+struct InterruptedError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 inline constexpr double kPi = 3.14159265358979323846;
 
 /// Rotation by the vector `theta` (axis * angle, rad), exact for any angle.

@@ -42,6 +42,29 @@ CsvWriter::CsvWriter(const std::string& path, const std::string& header) : path_
   flush();
 }
 
+CsvWriter CsvWriter::reopen(const std::string& path, std::uint64_t size) {
+  std::error_code ec;
+  const auto have = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot resume {}: {}", path, ec.message()));
+  if (have < size)
+    throw InputError(fmt::format("cannot resume: {} holds {} bytes, less than the {} it had at the checkpoint", path,
+                                 have, size));
+  if (::truncate(path.c_str(), static_cast<off_t>(size)) != 0)
+    throw std::runtime_error(fmt::format("cannot resume {}: {}", path, std::strerror(errno)));
+  CsvWriter w;
+  w.path_ = path;
+  w.f_ = std::fopen(path.c_str(), "a");
+  if (!w.f_) throw std::runtime_error(fmt::format("cannot write {}: {}", path, std::strerror(errno)));
+  std::setvbuf(w.f_, nullptr, _IOFBF, 1 << 20);
+  std::fseek(w.f_, 0, SEEK_END);  // so that size() is right before the first write
+  return w;
+}
+
+std::uint64_t CsvWriter::size() const {
+  const long pos = std::ftell(f_);
+  return pos < 0 ? 0 : static_cast<std::uint64_t>(pos);
+}
+
 CsvWriter::~CsvWriter() {
   if (f_) std::fclose(f_);
 }

@@ -23,6 +23,11 @@ class CsvWriter {
   CsvWriter(CsvWriter&& o) noexcept;
   CsvWriter& operator=(CsvWriter&& o) noexcept;
   bool is_open() const { return f_ != nullptr; }
+  /// Reopens a file of an earlier session for appending, first cutting it back to `size` bytes (what it held at a
+  /// checkpoint), so that rows written after the checkpoint are not duplicated.
+  static CsvWriter reopen(const std::string& path, std::uint64_t size);
+  /// Bytes written so far (after flush()).
+  std::uint64_t size() const;
   void write(const std::string& rows);
   void flush();
 

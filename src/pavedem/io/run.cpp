@@ -5,6 +5,10 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
+#include <cstring>
+#include <iterator>
+#include <fstream>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -24,14 +28,154 @@ std::string hms(double s) {
   return fmt::format("{:02}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
 }
 
+// ---- signals ------------------------------------------------------------------------------------------------------
+
+volatile std::sig_atomic_t g_signal = 0;
+
+extern "C" void on_signal(int sig) {
+  if (g_signal) _exit(4);  // a second signal: stop at once
+  g_signal = sig;
+}
+
+class SignalGuard {
+ public:
+  explicit SignalGuard(bool on) : on_(on) {
+    if (!on_) return;
+    g_signal = 0;
+    old_int_ = std::signal(SIGINT, on_signal);
+    old_term_ = std::signal(SIGTERM, on_signal);
+  }
+  ~SignalGuard() {
+    if (!on_) return;
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+
+ private:
+  bool on_;
+  void (*old_int_)(int) = SIG_DFL;
+  void (*old_term_)(int) = SIG_DFL;
+};
+
+// ---- run state and checkpoint files -------------------------------------------------------------------------------
+
+using Series = std::vector<std::pair<double, std::string>>;
+
+/// Where the output writers stand: restored on resume.
+struct RunState {
+  double next_sample = 0.0, next_vtk = 0.0, last_sample_time = 0.0;
+  double elapsed = 0.0;  // wall seconds of earlier sessions
+  std::uint64_t csv_size[3] = {0, 0, 0};  // particles.csv (0 if not written), energy.csv, walls.csv, in bytes
+  Series vtk, walls_vtk;
+};
+
+constexpr char kMagic[8] = {'P', 'V', 'D', 'M', 'C', 'K', 'P', 'T'};
+constexpr std::uint32_t kFormat = 1;
+
+void put_series(BinaryWriter& w, const Series& s) {
+  w.put<std::uint64_t>(s.size());
+  for (const auto& [t, name] : s) w.put(t), w.put_string(name);
+}
+void get_series(BinaryReader& r, Series& s) {
+  const auto n = r.get<std::uint64_t>();
+  if (n > (1u << 30)) throw InputError("the checkpoint is truncated or corrupt");
+  s.clear();
+  for (std::uint64_t k = 0; k < n; ++k) {
+    const double t = r.get<double>();
+    s.emplace_back(t, r.get_string());
+  }
+}
+
+std::string checkpoint_image(const Scene& scene, const RunState& st) {
+  BinaryWriter w;
+  w.put_string(PAVEDEM_VERSION);
+  w.put_string(fs::absolute(scene.file).string());
+  w.put_string(scene.text);
+  w.put<std::uint64_t>(scene.overrides.size());
+  for (const auto& o : scene.overrides) w.put_string(o);
+  w.put(st.next_sample);
+  w.put(st.next_vtk);
+  w.put(st.last_sample_time);
+  w.put(st.elapsed);
+  for (auto v : st.csv_size) w.put(v);
+  put_series(w, st.vtk);
+  put_series(w, st.walls_vtk);
+  scene.world.save_state(w);
+  BinaryWriter file;
+  for (char c : kMagic) file.put(c);
+  file.put(kFormat);
+  file.put<std::uint32_t>(0);
+  file.put<std::uint64_t>(w.data().size());
+  file.put<std::uint64_t>(fnv1a(w.data().data(), w.data().size()));
+  file.data() += w.data();
+  return std::move(file.data());
+}
+
+struct LoadedCheckpoint {
+  std::string scene_path, scene_text;
+  std::vector<std::string> overrides;
+  RunState state;
+  std::string payload;  // kept for the world state
+  std::size_t world_offset = 0;
+};
+
+LoadedCheckpoint read_checkpoint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: no checkpoint here (cannot open it)", path));
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t header = 8 + 4 + 4 + 8 + 8;
+  if (data.size() < header || std::memcmp(data.data(), kMagic, 8) != 0)
+    throw InputError(fmt::format("{}: not a pavedem checkpoint", path));
+  BinaryReader h(data.data() + 8, header - 8);
+  const auto format = h.get<std::uint32_t>();
+  h.get<std::uint32_t>();
+  const auto size = h.get<std::uint64_t>();
+  const auto sum = h.get<std::uint64_t>();
+  if (format != kFormat)
+    throw InputError(fmt::format("{}: checkpoint format {} (this pavedem reads format {})", path, format, kFormat));
+  if (size != data.size() - header)
+    throw InputError(fmt::format("{}: the checkpoint is truncated ({} of {} bytes)", path, data.size() - header, size));
+  if (fnv1a(data.data() + header, size) != sum)
+    throw InputError(fmt::format("{}: the checkpoint is corrupt (checksum mismatch); it is not used", path));
+  LoadedCheckpoint c;
+  c.payload = data.substr(header);
+  BinaryReader r(c.payload.data(), c.payload.size());
+  const std::string version = r.get_string();
+  if (version != PAVEDEM_VERSION)
+    throw InputError(fmt::format("{}: written by pavedem {}, this is pavedem {}; resume it with that version", path,
+                                 version, PAVEDEM_VERSION));
+  c.scene_path = r.get_string();
+  c.scene_text = r.get_string();
+  const auto no = r.get<std::uint64_t>();
+  if (no > 100000) throw InputError(fmt::format("{}: the checkpoint is corrupt", path));
+  for (std::uint64_t k = 0; k < no; ++k) c.overrides.push_back(r.get_string());
+  r.get(c.state.next_sample);
+  r.get(c.state.next_vtk);
+  r.get(c.state.last_sample_time);
+  r.get(c.state.elapsed);
+  for (auto& v : c.state.csv_size) r.get(v);
+  get_series(r, c.state.vtk);
+  get_series(r, c.state.walls_vtk);
+  c.world_offset = c.payload.size() - static_cast<std::size_t>(r.remaining());
+  return c;
+}
+
+// ---- output writers -----------------------------------------------------------------------------------------------
+
 class Recorder {
  public:
-  Recorder(const Scene& scene, const std::string& dir) : scene_(scene), dir_(dir) {
-    if (scene.output.particles)
-      particles_ = CsvWriter(dir + "/particles.csv", "time,id,x,y,z,vx,vy,vz,wx,wy,wz");
-    energy_ = CsvWriter(dir + "/energy.csv", "time,kinetic,rotational,potential,elastic");
-    walls_ = CsvWriter(dir + "/walls.csv", "time,wall,fx,fy,fz,x,y,z,tx,ty,tz,contacts");
+  /// `resume`: reopen the files of an earlier session, cut back to where its checkpoint left them.
+  Recorder(const Scene& scene, const std::string& dir, const RunState* resume) : dir_(dir) {
+    auto open = [&](const char* name, const char* header, int k) {
+      const std::string path = dir + "/" + name;
+      if (resume) return CsvWriter::reopen(path, resume->csv_size[k]);
+      return CsvWriter(path, header);
+    };
+    if (scene.output.particles) particles_ = open("particles.csv", "time,id,x,y,z,vx,vy,vz,wx,wy,wz", 0);
+    energy_ = open("energy.csv", "time,kinetic,rotational,potential,elastic", 1);
+    walls_ = open("walls.csv", "time,wall,fx,fy,fz,x,y,z,tx,ty,tz,contacts", 2);
     selected_ = scene.output.particle_ids;
+    if (resume) vtk_ = resume->vtk, walls_vtk_ = resume->walls_vtk;
   }
 
   void sample(const World& w) {
@@ -81,56 +225,99 @@ class Recorder {
     }
   }
 
+  /// Records where the writers stand (after a flush) into `st`.
+  void mark(RunState& st) const {
+    st.csv_size[0] = particles_.is_open() ? particles_.size() : 0;
+    st.csv_size[1] = energy_.size();
+    st.csv_size[2] = walls_.size();
+    st.vtk = vtk_;
+    st.walls_vtk = walls_vtk_;
+  }
+
  private:
-  const Scene& scene_;
   std::string dir_;
   CsvWriter particles_, energy_, walls_;
   std::vector<std::int64_t> selected_;  // ids; empty = all
-  std::vector<std::pair<double, std::string>> vtk_, walls_vtk_;
+  Series vtk_, walls_vtk_;
 };
 
-}  // namespace
-
-RunSummary run_scene(Scene& scene, const RunOptions& options) {
-  if (options.threads > 0) omp_set_num_threads(options.threads);
+void check_folder(const std::string& dir) {
   std::error_code ec;
-  fs::create_directories(options.out_dir, ec);
-  if (ec || !fs::is_directory(options.out_dir))
-    throw InputError(fmt::format("cannot create the output folder {}: {}", options.out_dir, ec.message()));
-  if (::access(options.out_dir.c_str(), W_OK) != 0)
-    throw InputError(fmt::format("the output folder {} is not writable", options.out_dir));
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw InputError(fmt::format("cannot create the output folder {}: {}", dir, ec.message()));
+  if (::access(dir.c_str(), W_OK) != 0) throw InputError(fmt::format("the output folder {} is not writable", dir));
+}
 
+/// The time loop shared by a fresh run and a resumed one.
+RunSummary run_loop(Scene& scene, const RunOptions& options, RunState st, bool resumed) {
+  if (options.threads > 0) omp_set_num_threads(options.threads);
   World& world = scene.world;
-  world.initialize(scene.dt);
-  Recorder rec(scene, options.out_dir);
+  Recorder rec(scene, options.out_dir, resumed ? &st : nullptr);
   const bool progress = scene.output.progress.value_or(::isatty(STDERR_FILENO) == 1);
+  SignalGuard signals(options.handle_signals);
+  const std::string ckpt_path = options.out_dir + "/" + kCheckpointFile;
 
   const std::size_t total = scene.steps();
   const double dt = scene.dt;
-  double next_sample = 0.0, next_vtk = 0.0;
   const auto due = [&](double next) { return world.time() >= next - 0.5 * dt; };
+  std::string last_good;  // checkpoint image of the last sample that passed the stability checks
+  const auto t0 = Clock::now();
+  auto elapsed = [&] { return st.elapsed + std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto write_checkpoint = [&] {
+    rec.mark(st);
+    RunState now = st;
+    now.elapsed = elapsed();
+    write_atomic(ckpt_path, checkpoint_image(scene, now));
+  };
   auto outputs = [&](bool force) {
-    if (force || due(next_sample)) {
-      world.check_finite();
+    if (force || due(st.next_sample)) {
+      if (const std::string problem = world.stability_problem(scene.max_overlap); !problem.empty()) {
+        std::string kept = "no checkpoint was kept (the first sample already failed)";
+        if (!last_good.empty()) {
+          write_atomic(ckpt_path, last_good);
+          kept = fmt::format("the last good state is kept in {}", ckpt_path);
+        }
+        throw SimulationError(fmt::format("{}; {}", problem, kept));
+      }
       rec.sample(world);
-      while (due(next_sample)) next_sample += scene.output.every;
+      while (due(st.next_sample)) st.next_sample += scene.output.every;
     }
-    if (scene.output.vtk_every > 0.0 && (force || due(next_vtk))) {
+    if (scene.output.vtk_every > 0.0 && (force || due(st.next_vtk))) {
       rec.snapshot(world);
-      while (due(next_vtk)) next_vtk += scene.output.vtk_every;
+      while (due(st.next_vtk)) st.next_vtk += scene.output.vtk_every;
     }
+    st.last_sample_time = world.time();
+    rec.mark(st);
+    RunState now = st;
+    now.elapsed = elapsed();
+    last_good = checkpoint_image(scene, now);
   };
 
-  const auto t0 = Clock::now();
+  double next_ckpt_sim = options.checkpoint_sim > 0 ? world.time() + options.checkpoint_sim : 0.0;
+  double next_ckpt_wall = options.checkpoint_wall;
   auto last_report = t0;
-  std::uint64_t last_steps = 0;
-  outputs(false);
-  double last_sample_time = 0.0;
-  for (std::size_t s = 0; s < total; ++s) {
+  std::uint64_t last_steps = world.steps();
+  if (!resumed) outputs(false);
+  for (std::size_t s = world.steps(); s < total; ++s) {
     world.step();
-    if (due(next_sample) || (scene.output.vtk_every > 0.0 && due(next_vtk))) {
-      outputs(false);
-      last_sample_time = world.time();
+    if (due(st.next_sample) || (scene.output.vtk_every > 0.0 && due(st.next_vtk))) outputs(false);
+    if (options.checkpoint_sim > 0 && due(next_ckpt_sim)) {
+      write_checkpoint();
+      while (due(next_ckpt_sim)) next_ckpt_sim += options.checkpoint_sim;
+    }
+    if (options.checkpoint_wall > 0 && (s & 63) == 0 &&
+        std::chrono::duration<double>(Clock::now() - t0).count() >= next_ckpt_wall) {
+      write_checkpoint();
+      next_ckpt_wall += options.checkpoint_wall;
+    }
+    if (g_signal) {
+      write_checkpoint();
+      if (progress) std::fprintf(stderr, "\n");
+      throw InterruptedError(fmt::format("stopped by signal {} at t = {:.9g} s (step {}); checkpoint written to {}; "
+                                         "continue with: pavedem resume {}",
+                                         static_cast<int>(g_signal), world.time(), world.steps(), ckpt_path,
+                                         options.out_dir));
     }
     if (progress && (s & 63) == 0) {
       const auto now = Clock::now();
@@ -146,8 +333,8 @@ RunSummary run_scene(Scene& scene, const RunOptions& options) {
       }
     }
   }
-  if (world.time() - last_sample_time > 0.5 * dt || total == 0) outputs(true);
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (world.time() - st.last_sample_time > 0.5 * dt || total == 0) outputs(true);
+  const double wall = elapsed();
   if (progress) std::fprintf(stderr, "\n");
 
   RunSummary sum;
@@ -169,6 +356,7 @@ RunSummary run_scene(Scene& scene, const RunOptions& options) {
   j["dt_auto"] = scene.dt_auto;
   j["threads"] = omp_get_max_threads();
   j["seed"] = scene.seed;
+  j["resumed"] = resumed;
   j["neighbor_rebuilds"] = world.rebuilds();
   j["skin"] = world.skin();
   j["contacts_final"] = world.active_contacts();
@@ -178,6 +366,47 @@ RunSummary run_scene(Scene& scene, const RunOptions& options) {
                        {"elastic", e.elastic}};
   write_atomic(options.out_dir + "/summary.json", j.dump(2) + "\n");
   return sum;
+}
+
+}  // namespace
+
+void parse_checkpoint_every(const std::string& text, RunOptions& options) {
+  std::string num = text;
+  double scale = 0.0;  // 0: simulated seconds
+  if (num.size() > 3 && num.substr(num.size() - 3) == "min") num.resize(num.size() - 3), scale = 60.0;
+  else if (!num.empty() && num.back() == 's') num.pop_back();
+  char* end = nullptr;
+  const double v = std::strtod(num.c_str(), &end);
+  if (num.empty() || *end != '\0' || !(v > 0.0) || !std::isfinite(v))
+    throw InputError(fmt::format("--checkpoint-every '{}': expected simulated seconds (e.g. 0.05 or 0.05s) or wall "
+                                 "minutes (e.g. 10min)", text));
+  if (scale > 0.0) options.checkpoint_wall = v * scale;
+  else options.checkpoint_sim = v;
+}
+
+RunSummary run_scene(Scene& scene, const RunOptions& options) {
+  check_folder(options.out_dir);
+  std::error_code ec;
+  fs::remove(options.out_dir + "/" + kCheckpointFile, ec);  // a fresh run: an old checkpoint no longer applies
+  scene.world.initialize(scene.dt);
+  return run_loop(scene, options, RunState{}, false);
+}
+
+RunSummary resume_run(const std::string& run_dir, RunOptions options) {
+  options.out_dir = run_dir;
+  check_folder(run_dir);
+  const std::string path = run_dir + "/" + kCheckpointFile;
+  LoadedCheckpoint c = read_checkpoint(path);
+  Scene scene = load_scene(c.scene_path, c.overrides, &c.scene_text);
+  BinaryReader r(c.payload.data() + c.world_offset, c.payload.size() - c.world_offset);
+  try {
+    scene.world.restore_state(r);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", path, e.what()));
+  }
+  if (scene.world.dt() != scene.dt)
+    throw InputError(fmt::format("{}: the time step differs from the scene's; the scene changed", path));
+  return run_loop(scene, options, c.state, true);
 }
 
 }  // namespace pavedem::io

@@ -1,4 +1,4 @@
-// Runs a loaded scene and writes its run folder (docs/config.md, "Outputs").
+// Runs a loaded scene and writes its run folder (docs/config.md, "Outputs"); checkpoints and resume (issue 4).
 #pragma once
 
 #include <string>
@@ -9,8 +9,14 @@ namespace pavedem::io {
 
 struct RunOptions {
   std::string out_dir = "run";
-  int threads = 0;  ///< 0 = OpenMP's default
+  int threads = 0;                ///< 0 = OpenMP's default
+  double checkpoint_sim = 0.0;    ///< write a checkpoint every this many simulated seconds (0 = never)
+  double checkpoint_wall = 0.0;   ///< ... or every this many wall-clock seconds (0 = never)
+  bool handle_signals = true;     ///< SIGINT/SIGTERM write a checkpoint and stop (InterruptedError)
 };
+
+/// Parses a --checkpoint-every value: "0.05" or "0.05s" (simulated seconds) or "10min" (wall-clock minutes).
+void parse_checkpoint_every(const std::string& text, RunOptions& options);
 
 struct RunSummary {
   std::size_t particles = 0;
@@ -21,7 +27,15 @@ struct RunSummary {
 };
 
 /// Runs to the scene's duration, writing particles.csv, energy.csv, walls.csv, summary.json and VTK files.
-/// Throws SimulationError when the state goes non-finite (the files written up to then stay intact).
+/// Throws SimulationError when the run turns unstable (the last good state is kept as checkpoint.bin and the files
+/// written up to then stay intact), InterruptedError after a signal (checkpoint written).
 RunSummary run_scene(Scene& scene, const RunOptions& options);
+
+/// Continues the run whose folder holds checkpoint.bin, appending to its files exactly where the checkpoint left
+/// them; the result is bit-identical to a run never stopped.
+RunSummary resume_run(const std::string& run_dir, RunOptions options);
+
+/// Name of the checkpoint file in a run folder.
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 
 }  // namespace pavedem::io

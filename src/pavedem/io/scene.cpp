@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -336,15 +337,21 @@ void read_sphere_file(Section& s, World& world, const fs::path& base) {
 
 }  // namespace
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string* text) {
   Scene scene;
   scene.file = path;
+  scene.overrides = overrides;
+  if (text) {
+    scene.text = *text;
+  } else {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(fmt::format("{}: cannot open the scene file", path));
+    scene.text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   toml::table root;
   try {
-    root = toml::parse_file(path);
+    root = toml::parse(scene.text, path);
   } catch (const toml::parse_error& e) {
-    std::ifstream probe(path);
-    if (!probe) throw InputError(fmt::format("{}: cannot open the scene file", path));
     throw InputError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
   }
   for (const auto& o : overrides) apply_override(root, o);
@@ -375,6 +382,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     world.settings.local_damping = s.number("local_damping", 0.0, {0.0, 1.0, false, true});
     world.settings.viscous_damping = s.number("viscous_damping", 0.0, Range::non_negative());
     world.settings.skin = s.number("skin", 0.0, Range::positive());
+    scene.max_overlap = s.number("max_overlap", 0.5, Range::left_open(0.0, 2.0));
     auto nb = s.choice("neighbor", {"cells", "brute"});
     world.settings.neighbor = nb && *nb == "brute" ? NeighborMethod::Brute : NeighborMethod::Cells;
     s.finish();

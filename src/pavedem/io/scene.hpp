@@ -20,6 +20,9 @@ struct OutputSettings {
 
 struct Scene {
   std::string file;
+  std::string text;                    ///< the scene file as read (checkpoints carry it)
+  std::vector<std::string> overrides;  ///< the --set overrides applied
+  double max_overlap = 0.5;            ///< stop when an overlap exceeds this fraction of the smaller radius
   double duration = 0.0;       ///< s
   bool dt_auto = true;
   double dt = 0.0;             ///< s, the step that will be used
@@ -33,7 +36,9 @@ struct Scene {
 
 /// Reads `path`, applies `--set key=value` overrides, checks everything and builds the world.
 /// Throws InputError with every problem found.
-Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+/// With `text`, the scene is read from it instead of the file (relative paths still resolve from `path`'s folder).
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {},
+                 const std::string* text = nullptr);
 
 /// A human-readable description of what would run (`pavedem check`).
 std::string describe(const Scene& scene);

@@ -81,6 +81,17 @@ void World::initialize(double dt) {
     skin_ = particles.size() ? 0.1 * 2.0 * rs / static_cast<double>(particles.size()) : 1e-3;
   }
   for (Wall& w : walls) w.update_pose(time_);
+  // The region a particle may not leave: the starting particles and the walls' points, widened on every side by
+  // its own size (and at least 1 m) so that only a run-away particle is caught.
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t p = 0; p < particles.size(); ++p) lo = lo.cwiseMin(particles.x[p]), hi = hi.cwiseMax(particles.x[p]);
+  for (const Wall& w : walls) {
+    lo = lo.cwiseMin(w.point0), hi = hi.cwiseMax(w.point0);
+    if (w.shape == WallShape::Cylinder) lo = lo.cwiseMin(w.point0 + w.height * w.axis0), hi = hi.cwiseMax(w.point0 + w.height * w.axis0);
+  }
+  const double span = std::max(1.0, (hi - lo).maxCoeff());
+  domain_lo_ = lo - Vec3::Constant(span);
+  domain_hi_ = hi + Vec3::Constant(span);
   index_of_id_.assign(particles.size(), 0);
   for (std::size_t p = 0; p < particles.size(); ++p) index_of_id_[particles.id[p]] = static_cast<std::uint32_t>(p);
   rebuild_lists();
@@ -414,6 +425,41 @@ Energy World::energy() const {
   for (double v : pp_.energy) e.elastic += v;
   for (double v : pw_.energy) e.elastic += v;
   return e;
+}
+
+std::string World::stability_problem(double max_overlap) const {
+  const Particles& P = particles;
+  const char* cause = "the time step is likely too large for the contact stiffness (use dt = \"auto\" or a smaller "
+                      "dt_safety), or a wall moves too fast or is too soft";
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    if (!P.x[p].allFinite() || !P.v[p].allFinite() || !P.omega[p].allFinite())
+      return fmt::format("particle {} has a non-finite state at t = {:.9g} s (position [{}, {}, {}]); {}", P.id[p],
+                         time_, P.x[p].x(), P.x[p].y(), P.x[p].z(), cause);
+    if ((P.x[p].array() < domain_lo_.array()).any() || (P.x[p].array() > domain_hi_.array()).any())
+      return fmt::format("particle {} has left all walls by far at t = {:.9g} s (position [{:.6g}, {:.6g}, {:.6g}]); "
+                         "it was likely shot out through a wall: {}", P.id[p], time_, P.x[p].x(), P.x[p].y(),
+                         P.x[p].z(), cause);
+  }
+  for (std::size_t k = 0; k < pp_.size(); ++k) {
+    if (pp_.active[k] != 1) continue;
+    const std::uint32_t i = pp_.i[k], j = pp_.j[k];
+    const double d = P.radius[i] + P.radius[j] - (P.x[j] - P.x[i]).norm(), rmin = std::min(P.radius[i], P.radius[j]);
+    if (d > max_overlap * rmin)
+      return fmt::format("particles {} and {} overlap by {:.4g} m ({:.0f} % of the smaller radius, limit {:.0f} %) at "
+                         "t = {:.9g} s near [{:.6g}, {:.6g}, {:.6g}]; {}", P.id[i], P.id[j], d, 100.0 * d / rmin,
+                         100.0 * max_overlap, time_, P.x[i].x(), P.x[i].y(), P.x[i].z(), cause);
+  }
+  for (std::size_t k = 0; k < pw_.size(); ++k) {
+    if (pw_.active[k] != 1) continue;
+    const std::uint32_t i = pw_.i[k];
+    double d;
+    Vec3 n;
+    if (walls[pw_.j[k]].probe(P.x[i], P.radius[i], 0.0, d, n) && d > max_overlap * P.radius[i])
+      return fmt::format("particle {} overlaps wall \"{}\" by {:.4g} m ({:.0f} % of its radius, limit {:.0f} %) at "
+                         "t = {:.9g} s (position [{:.6g}, {:.6g}, {:.6g}]); {}", P.id[i], walls[pw_.j[k]].name, d,
+                         100.0 * d / P.radius[i], 100.0 * max_overlap, time_, P.x[i].x(), P.x[i].y(), P.x[i].z(), cause);
+  }
+  return {};
 }
 
 void World::check_finite() const {

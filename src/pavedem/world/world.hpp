@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "pavedem/core/binary.hpp"
 #include "pavedem/geometry/wall.hpp"
 #include "pavedem/neighbor/neighbor.hpp"
 #include "pavedem/particles/material.hpp"
@@ -72,9 +73,21 @@ class World {
   Energy energy() const;
   /// Throws SimulationError naming the first particle with a non-finite position or velocity.
   void check_finite() const;
+  /// Signs of an unstable run, as a message naming the particle, its position, the time and the likely cause, or
+  /// "" when none: a non-finite state, an overlap above `max_overlap` times the smaller radius (particle or wall), a
+  /// particle far outside the region that the walls and the starting particles span.
+  std::string stability_problem(double max_overlap) const;
   /// Current index of the particle with output id `id` (particles are renumbered in memory, ids never change).
   std::uint32_t index_of_id(std::int64_t id) const { return index_of_id_[static_cast<std::size_t>(id)]; }
   std::uint64_t sorts() const { return sorts_; }
+
+  /// Writes the complete dynamic state (particles, wall poses and servo states, contact lists with history,
+  /// neighbour-list references, counters) so that restore_state() on a world built from the same scene continues
+  /// bit for bit as if never stopped.
+  void save_state(BinaryWriter& out) const;
+  /// Replaces the dynamic state by a saved one; the world must have been built from the same scene (same materials,
+  /// laws and walls). Use instead of initialize(). Throws InputError when the image does not fit this world.
+  void restore_state(BinaryReader& in);
 
  private:
   void rebuild_lists();
@@ -99,6 +112,7 @@ class World {
   std::vector<Vec3> wall_point_ref_;
   std::vector<Quat> wall_q_ref_;
   double wall_extent_ = 0.0;  // farthest a contact can be from a wall's point, m
+  Vec3 domain_lo_ = Vec3::Zero(), domain_hi_ = Vec3::Zero();  // beyond this a particle has left all walls
 };
 
 }  // namespace pavedem

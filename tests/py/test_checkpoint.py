@@ -1,0 +1,236 @@
+#!/usr/bin/env python3
+"""Checkpoints, resume, signals and unstable runs of the pavedem command (issue 4).
+
+Run by CTest with Debian's /usr/bin/python3. Environment: PAVEDEM = the built binary. Ends with "N passed, M failed".
+"""
+import filecmp
+import os
+import shutil
+import signal
+import struct
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+PAVEDEM = os.environ.get("PAVEDEM", "")
+TMP = tempfile.mkdtemp(prefix="pavedem_ckpt_")
+FILES = ["particles.csv", "energy.csv", "walls.csv", "particles.pvd", "walls.pvd"]
+
+# 1500 polydisperse spheres poured into a mould under a servo-controlled lid: contact history, a servo state,
+# Morton renumbering and VTK series all have to survive a checkpoint.
+SCENE = """
+[simulation]
+duration = 0.12
+seed = 3
+[output]
+every = 0.005
+vtk_every = 0.02
+[[material]]
+name = "m"
+density = 2500
+youngs_modulus = 5e7
+poisson_ratio = 0.25
+[[interaction]]
+materials = ["m", "m"]
+model = "hertz_mindlin"
+restitution = 0.5
+friction = 0.5
+[[wall]]
+kind = "plane"
+material = "m"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+[[wall]]
+kind = "cylinder"
+material = "m"
+point = [0, 0, 0]
+radius = 0.02
+height = 0.2
+[[wall]]
+name = "lid"
+kind = "disc"
+material = "m"
+point = [0, 0, 0.05]
+normal = [0, 0, -1]
+radius = 0.02
+motion = { type = "servo", force = 2.0, max_velocity = 0.1 }
+[[fill]]
+region = "cylinder"
+point = [0, 0, 0]
+region_radius = 0.02
+height = 0.045
+count = 1500
+material = "m"
+radius = { distribution = "uniform", min = 0.0009, max = 0.0013 }
+"""
+
+
+def scene_file():
+    path = os.path.join(TMP, "scene.toml")
+    if not os.path.exists(path):
+        with open(path, "w") as f:
+            f.write(SCENE)
+    return path
+
+
+def run(*args, env_threads="1"):
+    env = dict(os.environ, OMP_NUM_THREADS=env_threads, OMP_WAIT_POLICY="passive")
+    return subprocess.run([PAVEDEM, *args], capture_output=True, text=True, env=env, timeout=600)
+
+
+def reference():
+    out = os.path.join(TMP, "ref")
+    if not os.path.exists(os.path.join(out, "summary.json")):
+        r = run("run", scene_file(), "--out", out, "--threads", "1")
+        assert r.returncode == 0, r.stderr
+    return out
+
+
+def assert_same(a, b):
+    for f in FILES:
+        assert filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False), f"{f} differs"
+
+
+def interrupt_after(args, seconds, sig):
+    env = dict(os.environ, OMP_NUM_THREADS="2", OMP_WAIT_POLICY="passive")
+    p = subprocess.Popen([PAVEDEM, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    time.sleep(seconds)
+    p.send_signal(sig)
+    out, err = p.communicate(timeout=600)
+    return p.returncode, err
+
+
+def test_sigint_writes_checkpoint_exits_4_and_resume_is_bit_identical():
+    ref = reference()
+    out = os.path.join(TMP, "int")
+    code, err = interrupt_after(["run", scene_file(), "--out", out, "--threads", "2"], 1.5, signal.SIGINT)
+    assert code == 4, (code, err)
+    assert "checkpoint written" in err and "pavedem resume" in err, err
+    assert os.path.exists(os.path.join(out, "checkpoint.bin"))
+    r = run("resume", out, "--threads", "1")  # resumed on another thread count
+    assert r.returncode == 0, r.stderr
+    assert_same(ref, out)
+
+
+def test_sigterm_too():
+    out = os.path.join(TMP, "term")
+    code, err = interrupt_after(["run", scene_file(), "--out", out], 1.0, signal.SIGTERM)
+    assert code == 4, (code, err)
+    assert run("resume", out).returncode == 0
+    assert_same(reference(), out)
+
+
+def test_killed_run_resumes_from_its_last_periodic_checkpoint_without_duplicate_rows():
+    ref = reference()
+    out = os.path.join(TMP, "kill")
+    code, err = interrupt_after(["run", scene_file(), "--out", out, "--checkpoint-every", "0.01"], 2.0, signal.SIGKILL)
+    assert code == -signal.SIGKILL, (code, err)
+    # Every row written before the kill is complete (files are flushed at each sample).
+    with open(os.path.join(out, "energy.csv")) as f:
+        text = f.read()
+    assert text.endswith("\n") and all(len(l.split(",")) == 5 for l in text.splitlines()), "a half-written row"
+    assert os.path.exists(os.path.join(out, "checkpoint.bin")), "no periodic checkpoint was written"
+    r = run("resume", out)
+    assert r.returncode == 0, r.stderr
+    assert_same(ref, out)
+
+
+def test_wall_clock_checkpoint_interval_is_accepted():
+    out = os.path.join(TMP, "wallck")
+    r = run("run", scene_file(), "--out", out, "--checkpoint-every", "0.001min", "--set", "simulation.duration=0.01")
+    assert r.returncode == 0, r.stderr
+    assert os.path.exists(os.path.join(out, "checkpoint.bin"))
+    r = run("run", scene_file(), "--out", out, "--checkpoint-every", "often")
+    assert r.returncode == 2 and "checkpoint-every" in r.stderr, r.stderr
+
+
+def make_interrupted(name):
+    out = os.path.join(TMP, name)
+    code, err = interrupt_after(["run", scene_file(), "--out", out], 1.0, signal.SIGINT)
+    assert code == 4, (code, err)
+    return out, os.path.join(out, "checkpoint.bin")
+
+
+def fnv1a(data):
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def test_corrupt_checkpoint_is_refused():
+    out, ck = make_interrupted("corrupt")
+    data = bytearray(open(ck, "rb").read())
+    data[len(data) // 2] ^= 0xFF
+    open(ck, "wb").write(data)
+    r = run("resume", out)
+    assert r.returncode == 2 and "corrupt" in r.stderr, r.stderr
+
+
+def test_truncated_checkpoint_is_refused():
+    out, ck = make_interrupted("trunc")
+    data = open(ck, "rb").read()
+    open(ck, "wb").write(data[: len(data) - 100])
+    r = run("resume", out)
+    assert r.returncode == 2 and "truncated" in r.stderr, r.stderr
+
+
+def test_checkpoint_of_another_version_is_refused():
+    out, ck = make_interrupted("version")
+    data = open(ck, "rb").read()
+    header, payload = data[:32], bytearray(data[32:])
+    n = struct.unpack_from("<Q", payload, 0)[0]
+    version = payload[8 : 8 + n].decode()
+    new = b"9" * len(version)
+    payload[8 : 8 + n] = new
+    header = header[:24] + struct.pack("<Q", fnv1a(payload))
+    open(ck, "wb").write(header + payload)
+    r = run("resume", out)
+    assert r.returncode == 2 and "written by pavedem 999" in r.stderr, r.stderr
+    r = run("resume", os.path.join(TMP, "nothing-here"))
+    assert r.returncode == 2 and "no checkpoint" in r.stderr, r.stderr
+
+
+def test_unstable_run_stops_with_a_message_and_keeps_the_last_good_state():
+    # A lid driven down at 50 m/s through the bed: particles are crushed into it far beyond any sane overlap.
+    out = os.path.join(TMP, "unstable")
+    scene = SCENE.replace('motion = { type = "servo", force = 2.0, max_velocity = 0.1 }',
+                          'motion = { type = "velocity", velocity = [0, 0, -50], start = 0.02 }')
+    path = os.path.join(TMP, "unstable.toml")
+    open(path, "w").write(scene)
+    r = run("run", path, "--out", out)
+    assert r.returncode == 3, (r.returncode, r.stderr)
+    assert ("overlap" in r.stderr or "left all walls" in r.stderr) and "particle" in r.stderr, r.stderr
+    assert "t = " in r.stderr and "position" in r.stderr and "likely" in r.stderr, r.stderr
+    assert "last good state is kept" in r.stderr, r.stderr
+    assert os.path.exists(os.path.join(out, "checkpoint.bin"))
+    # The files written before the failure are intact.
+    with open(os.path.join(out, "energy.csv")) as f:
+        lines = f.read().splitlines()
+    assert len(lines) > 2 and all(len(l.split(",")) == 5 for l in lines)
+
+
+def main():
+    if not PAVEDEM:
+        print("PAVEDEM is not set")
+        return 2
+    tests = [(k, v) for k, v in globals().items() if k.startswith("test_") and callable(v)]
+    passed = failed = 0
+    for name, fn in tests:
+        try:
+            fn()
+            passed += 1
+            print(f"PASS {name}")
+        except Exception:
+            failed += 1
+            print(f"FAIL {name}")
+            traceback.print_exc()
+    shutil.rmtree(TMP, ignore_errors=True)
+    print(f"{passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
