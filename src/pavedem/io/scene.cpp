@@ -452,8 +452,19 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
       s.finish();  // with a valid model only: otherwise its keys cannot be judged
     }
   }
+  // Which table made which particles, for messages about them.
+  struct Origin {
+    std::size_t first, count;
+    std::string key;
+    int line;
+  };
+  std::vector<Origin> origins;
+  auto made = [&](std::size_t before, const Section& s) {
+    if (world.particles.size() > before) origins.push_back({before, world.particles.size() - before, s.path(), s.line()});
+  };
   // [[sphere]]
   for (Section& s : top.subs("sphere")) {
+    const std::size_t before = world.particles.size();
     const int mat = material_ref(s, "material", world);
     const double r = s.required_number("radius", Range::positive());
     auto pos = s.vec3("position");
@@ -462,10 +473,15 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     const Vec3 w = s.vec3("angular_velocity").value_or(Vec3::Zero());
     s.finish();
     if (mat >= 0 && pos && std::isfinite(r)) world.particles.add_sphere(*pos, r, world.materials[mat].density, mat, v, w);
+    made(before, s);
   }
   // [[spheres_from_file]]
   const fs::path base = fs::path(path).parent_path();
-  for (Section& s : top.subs("spheres_from_file")) read_sphere_file(s, world, base);
+  for (Section& s : top.subs("spheres_from_file")) {
+    const std::size_t before = world.particles.size();
+    read_sphere_file(s, world, base);
+    made(before, s);
+  }
   // [[wall]]
   {
     auto walls = top.subs("wall");
@@ -474,7 +490,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   // [[fill]] last: it avoids every sphere placed before it. Placement is skipped once anything is wrong.
   {
     auto fills = top.subs("fill");
-    for (std::size_t k = 0; k < fills.size(); ++k) read_fill(fills[k], k, world, scene.seed, diag.empty());
+    for (std::size_t k = 0; k < fills.size(); ++k) {
+      const std::size_t before = world.particles.size();
+      read_fill(fills[k], k, world, scene.seed, diag.empty());
+      made(before, fills[k]);
+    }
   }
   top.finish();
   diag.throw_if_any();
@@ -484,6 +504,34 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     diag.error(0, "", "the scene has no particles: add [[sphere]], [[spheres_from_file]] or [[fill]]");
   for (const std::string& m : world.missing_interactions())
     diag.error(0, "interaction", fmt::format("no [[interaction]] for {}", m));
+  // A sphere on the wrong side of a wall: behind a plane (walls are one-sided), or outside a mould within its
+  // height (inside the solid of an outer cylinder). It would be shot out at the first step.
+  {
+    int reported = 0, total = 0;
+    for (const Origin& o : origins)
+      for (std::size_t p = o.first; p < o.first + o.count; ++p)
+        for (const Wall& w : world.walls) {
+          const Vec3 rel = world.particles.x[p] - w.point0;
+          std::string where;
+          if (w.shape == WallShape::Plane && rel.dot(w.axis0) < 0.0) where = "behind plane wall";
+          if (w.shape == WallShape::Cylinder) {
+            const double h = rel.dot(w.axis0), rho = (rel - h * w.axis0).norm();
+            if (h >= 0.0 && h <= w.height && (w.outer ? rho < w.radius : rho > w.radius))
+              where = w.outer ? "inside cylinder wall" : "outside cylinder wall";
+          }
+          if (where.empty()) continue;
+          ++total;
+          if (++reported <= 5) {
+            const Vec3& x = world.particles.x[p];
+            diag.error(o.line, o.key,
+                       fmt::format("sphere {} (particle id {}) at [{:.6g}, {:.6g}, {:.6g}] is {} \"{}\": place it on "
+                                   "the walls' inner side (a plane's normal points to where particles may be)",
+                                   p - o.first, world.particles.id[p], x.x(), x.y(), x.z(), where, w.name));
+          }
+          break;
+        }
+    if (total > 5) diag.error(0, "", fmt::format("{} spheres in all are on the wrong side of a wall", total));
+  }
   for (std::int64_t id : scene.output.particle_ids)
     if (id >= static_cast<std::int64_t>(world.particles.size()))
       diag.error(ids_line, "output.particle_ids", fmt::format("no particle with id {} (the scene has {})", id, world.particles.size()));
