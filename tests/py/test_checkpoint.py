@@ -212,6 +212,21 @@ def test_unstable_run_stops_with_a_message_and_keeps_the_last_good_state():
     assert len(lines) > 2 and all(len(l.split(",")) == 5 for l in lines)
 
 
+def test_a_full_disk_is_reported_before_the_run():
+    # A 64 KiB file system (tmpfs, needs root; skipped otherwise) cannot take this run's files.
+    mnt = os.path.join(TMP, "tiny")
+    os.makedirs(mnt)
+    if os.geteuid() != 0 or subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", mnt]).returncode != 0:
+        print("  (skipped: cannot mount a small tmpfs here)")
+        return
+    try:
+        r = run("run", scene_file(), "--out", os.path.join(mnt, "run"))
+        assert r.returncode == 2 and "MB free" in r.stderr and "will write about" in r.stderr, r.stderr
+        assert not os.path.exists(os.path.join(mnt, "run", "particles.csv")), "refused runs write nothing"
+    finally:
+        subprocess.run(["umount", mnt])
+
+
 def main():
     if not PAVEDEM:
         print("PAVEDEM is not set")

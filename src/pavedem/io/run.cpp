@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <omp.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -384,8 +385,29 @@ void parse_checkpoint_every(const std::string& text, RunOptions& options) {
   else options.checkpoint_sim = v;
 }
 
+/// Refuses a run whose files will clearly not fit on the output folder's file system.
+void check_space(const Scene& scene, const RunOptions& options) {
+  struct statvfs fs_info;
+  if (::statvfs(options.out_dir.c_str(), &fs_info) != 0) return;
+  const double free_bytes = static_cast<double>(fs_info.f_bavail) * static_cast<double>(fs_info.f_frsize);
+  const double n = static_cast<double>(scene.world.particles.size());
+  const double rows = scene.output.particle_ids.empty() ? n : static_cast<double>(scene.output.particle_ids.size());
+  const double samples = scene.duration / scene.output.every + 2.0;
+  const double csv = (scene.output.particles ? rows * 110.0 : 0.0) * samples +
+                     (80.0 + 120.0 * static_cast<double>(scene.world.walls.size())) * samples;
+  const double vtk = scene.output.vtk_every > 0 ? (scene.duration / scene.output.vtk_every + 2.0) * n * 140.0 : 0.0;
+  const double ckpt = (options.checkpoint_sim > 0 || options.checkpoint_wall > 0 ? 2.0 : 1.0) * n * 600.0;
+  const double need = csv + vtk + ckpt;
+  if (need > free_bytes)
+    throw InputError(fmt::format("the output folder {} has {:.3g} MB free, and this run will write about {:.3g} MB "
+                                 "(CSV {:.3g} MB, VTK {:.3g} MB, checkpoints {:.3g} MB): free space, or write less "
+                                 "([output] every, particles, particle_ids, vtk_every)",
+                                 options.out_dir, free_bytes / 1e6, need / 1e6, csv / 1e6, vtk / 1e6, ckpt / 1e6));
+}
+
 RunSummary run_scene(Scene& scene, const RunOptions& options) {
   check_folder(options.out_dir);
+  check_space(scene, options);
   std::error_code ec;
   fs::remove(options.out_dir + "/" + kCheckpointFile, ec);  // a fresh run: an old checkpoint no longer applies
   scene.world.initialize(scene.dt);
