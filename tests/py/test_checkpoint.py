@@ -122,6 +122,20 @@ def test_sigterm_too():
     assert_same(reference(), out)
 
 
+def test_a_second_signal_stops_at_once():
+    out = os.path.join(TMP, "twice")
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.Popen([PAVEDEM, "run", scene_file(), "--out", out], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=env)
+    time.sleep(1.0)
+    p.send_signal(signal.SIGINT)
+    p.send_signal(signal.SIGINT)
+    t0 = time.time()
+    p.communicate(timeout=60)
+    assert p.returncode == 4, p.returncode
+    assert time.time() - t0 < 5.0
+
+
 def test_killed_run_resumes_from_its_last_periodic_checkpoint_without_duplicate_rows():
     ref = reference()
     out = os.path.join(TMP, "kill")
