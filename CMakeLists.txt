@@ -8,7 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 # -ffp-contract=off: no fused multiply-add contraction, so results do not depend on how the compiler schedules a sum.
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -ffp-contract=off")
+# -fno-math-errno: sqrt is an instruction, not a call that may set errno (lets contact kernels vectorise).
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -ffp-contract=off -fno-math-errno")
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 find_package(OpenMP REQUIRED)

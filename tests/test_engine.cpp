@@ -5,6 +5,7 @@
 
 #include "pavedem/scenario/fill.hpp"
 #include "util.hpp"
+#include "pavedem/contact/hertz_mindlin.hpp"
 
 using namespace pavedem;
 using namespace pavedem::test;
@@ -312,7 +313,7 @@ TEST(Walls, CylinderMouldHoldsARestingColumn) {
   double weight = 0.0;
   for (const auto& p : x) weight += sphere_mass(2500, 0.0015) * 9.81, w.particles.add_sphere(p, 0.0015, 2500, 0);
   w.initialize(0.2 * w.critical_time_step());
-  while (w.time() < 0.4) w.step();
+  while (w.time() < 0.8) w.step();
   for (const auto& p : w.particles.x) {
     ASSERT_LT(std::hypot(p.x(), p.y()), 0.01 - 0.0015 + 1e-4);
     ASSERT_GT(p.z(), 0.0015 - 1e-4);
@@ -361,4 +362,49 @@ TEST(Determinism, SpatialSortingDoesNotChangeThePhysics) {
     worst = std::max(worst, (a.particles.omega[ia] - b.particles.omega[ib]).norm() * 1e-3);
   }
   EXPECT_LT(worst, 1e-9);
+}
+
+TEST(Contacts, VectorHertzKernelMatchesTheScalarTwin) {
+  // HertzMindlinLaw::pair_batch (written for the vectoriser) against the generic loop over evaluate(), on the
+  // contacts of a settling bed: the same forces, torques and springs to round-off.
+  World w = poured_bed(1500, NeighborMethod::Cells, 0.03);
+  for (int s = 0; s < 3000; ++s) w.step();
+  const ContactSet& c = w.particle_contacts();
+  const auto& law = static_cast<const HertzMindlinLaw&>(*w.interactions.laws()[0]);
+  const std::size_t n = c.size();
+  struct Out {
+    std::vector<double> h, fn, sn, cn, en;
+    std::vector<Vec3> f, ti, tj;
+    std::vector<std::uint8_t> act;
+  };
+  auto run = [&](bool vector) {
+    Out o{c.history, std::vector<double>(n), std::vector<double>(n), std::vector<double>(n), std::vector<double>(n),
+          std::vector<Vec3>(n), std::vector<Vec3>(n), std::vector<Vec3>(n), c.active};
+    const Particles& P = w.particles;
+    const PairBatch b{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), c.i.data(), c.j.data(),
+                      o.h.data(), c.stride, o.f.data(), o.ti.data(), o.tj.data(), o.fn.data(), o.sn.data(),
+                      o.cn.data(), o.en.data(), o.act.data(), w.dt()};
+    if (vector)
+      law.pair_batch(b, 0, n);
+    else
+      law.scalar_pair_batch(b, 0, n);
+    return o;
+  };
+  const Out a = run(true), b = run(false);
+  std::size_t loaded = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    ASSERT_EQ(a.act[k] == 1, b.act[k] == 1) << k;
+    if (b.act[k] != 1) {
+      ASSERT_EQ(a.f[k], Vec3::Zero());
+      continue;
+    }
+    ++loaded;
+    const double scale = b.f[k].norm() + 1e-30;
+    ASSERT_LT((a.f[k] - b.f[k]).norm(), 1e-12 * scale) << k;
+    ASSERT_LT((a.ti[k] - b.ti[k]).norm(), 1e-12 * scale * 0.002) << k;
+    ASSERT_NEAR(a.fn[k], b.fn[k], 1e-12 * scale);
+    ASSERT_NEAR(a.en[k], b.en[k], 1e-10 * std::abs(b.en[k]) + 1e-30);
+    for (int d = 0; d < 3; ++d) ASSERT_NEAR(a.h[3 * k + d], b.h[3 * k + d], 1e-12 * 1e-3);
+  }
+  EXPECT_GT(loaded, 500u);
 }

@@ -28,6 +28,10 @@ class HertzMindlinLaw final : public ContactLawImpl<HertzMindlinLaw> {
   /// Rayleigh time of the smallest particle.
   double critical_time_step(const Material& particle, double radius, double mass) const override;
   const Params& params() const { return p_; }
+  /// The batch kernel written for the vectoriser (contact/hertz_kernel.cpp).
+  void pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const override;
+  /// The generic loop over evaluate(), kept as the twin the vector kernel is tested against.
+  void scalar_pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const;
 
   void evaluate(const ContactKinematics& k, double* h, ContactResult& out) const {
     if (k.overlap <= 0.0) {
