@@ -768,15 +768,22 @@ TEST_F(SceneTest, FillThatCannotFitItsCountIsAnError) {
 region = "box"
 min = [0.0, 0.0, 0.0]
 max = [0.04, 0.04, 0.04]
-count = 100
+count = 60
 max_attempts = 300
 material = "stone"
 radius = 0.005
 )";
   const std::string msg = error_of(text);
-  EXPECT_HAS(msg, where(line_of(text, "count = 100"), "fill[0].count"));
+  EXPECT_HAS(msg, where(line_of(text, "count = 60"), "fill[0].count"));
   EXPECT_HAS(msg, "could place only");
-  EXPECT_HAS(msg, "of 100 spheres");
+  EXPECT_HAS(msg, "of 60 spheres");
+
+  // More than any packing holds (74 %): refused before placing, however many attempts were allowed.
+  std::string full = text;
+  full.replace(full.find("count = 60"), 10, "count = 100");
+  const std::string m2 = error_of(full);
+  EXPECT_HAS(m2, where(line_of(full, "count = 100"), "fill[0].count") +
+                     ": 100 spheres of radius 0.005 m or more cannot fit in the region: they would fill at least 81.8 %");
 
   // A sphere larger than the region cannot be placed at all.
   const std::string big = kFillHead + R"(
@@ -784,7 +791,7 @@ radius = 0.005
 region = "cylinder"
 point = [0.0, 0.0, 0.0]
 region_radius = 0.01
-height = 0.1
+height = 1.0
 count = 1
 material = "stone"
 radius = 0.02

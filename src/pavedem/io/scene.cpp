@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +24,62 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// ---- before parsing ---------------------------------------------------------------------------------------------
+
+// toml++ 3.3 limits how deep values nest (256) but not dotted keys, and it builds, walks and frees the nested
+// tables of a key recursively: `a.a.a...` of some 50000 parts overflows the stack. No scene key has more than a few
+// parts (wall.motion.type), so a longer key is refused before the text is parsed. The scan follows TOML just enough
+// to find keys: comments and strings are skipped, and a run of bare words or quoted strings joined by dots is one key
+// (values have at most two such parts, as in 1.5).
+constexpr int kMaxKeyParts = 32;
+
+/// The line of the first key of `text` with more than kMaxKeyParts parts, or 0.
+int overlong_key_line(const std::string& text) {
+  const std::size_t n = text.size();
+  int line = 1, parts = 0;
+  bool after_dot = false;
+  auto bare = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '+'; };
+  for (std::size_t i = 0; i < n;) {
+    const char c = text[i];
+    bool segment = false;
+    if (c == ' ' || c == '\t') {
+      ++i;
+      continue;
+    } else if (c == '.') {
+      after_dot = true;
+      ++i;
+      continue;
+    } else if (c == '#') {
+      while (i < n && text[i] != '\n') ++i;
+      continue;
+    } else if (c == '"' || c == '\'') {
+      const bool basic = c == '"';
+      if (text.compare(i, 3, std::string(3, c)) == 0) {  // multi-line string: a value, never a key
+        for (i += 3; i < n && text.compare(i, 3, std::string(3, c)) != 0; ++i) {
+          if (basic && text[i] == '\\' && i + 1 < n) ++i;
+          if (text[i] == '\n') ++line;
+        }
+        i += 3;
+      } else {
+        for (++i; i < n && text[i] != c && text[i] != '\n'; ++i)
+          if (basic && text[i] == '\\' && i + 1 < n && text[i + 1] != '\n') ++i;
+        if (i < n && text[i] == c) ++i;
+        segment = true;
+      }
+    } else if (bare(c)) {
+      while (i < n && bare(text[i])) ++i;
+      segment = true;
+    } else {
+      if (c == '\n') ++line;
+      ++i;
+    }
+    parts = segment ? (after_dot ? parts + 1 : 1) : 0;
+    after_dot = false;
+    if (parts > kMaxKeyParts) return line;
+  }
+  return 0;
+}
+
 // ---- --set overrides ------------------------------------------------------------------------------------------
 
 void apply_override(toml::table& root, const std::string& spec) {
@@ -29,6 +87,8 @@ void apply_override(toml::table& root, const std::string& spec) {
   if (eq == std::string::npos || eq == 0)
     throw InputError(fmt::format("--set '{}': expected key=value, e.g. simulation.duration=0.5", spec));
   const std::string path = spec.substr(0, eq), text = spec.substr(eq + 1);
+  if (overlong_key_line(text) || std::count(path.begin(), path.end(), '.') >= kMaxKeyParts)
+    throw InputError(fmt::format("--set '{}': a key of more than {} parts", spec.substr(0, 200), kMaxKeyParts));
   toml::node_view<toml::node> value;
   toml::table parsed;
   try {
@@ -85,6 +145,18 @@ void apply_override(toml::table& root, const std::string& spec) {
 
 // ---- sections ---------------------------------------------------------------------------------------------------
 
+/// Why a sphere of radius r (m) and this density cannot be simulated, or "" when it can: its mass and moment of
+/// inertia, as Particles::add_sphere computes them, must be finite and positive (not so for r = 1e308 or 1e-300,
+/// whose r^3 or r^5 overflows or underflows). A density that is not a number was reported where it was read.
+std::string sphere_problem(double r, double density) {
+  if (!std::isfinite(density)) return {};
+  const double m = density * 4.0 / 3.0 * kPi * r * r * r, inertia = 0.4 * m * r * r;
+  if (std::isfinite(m) && m > 0.0 && std::isfinite(inertia) && inertia > 0.0) return {};
+  return fmt::format("a sphere of radius {} m and density {} kg/m3 has mass {} kg and moment of inertia {} kg m2, "
+                     "which must be finite and positive",
+                     r, density, m, inertia);
+}
+
 int material_ref(Section& s, const std::string& key, const World& world, bool required = true) {
   auto name = s.string(key);
   if (!name) {
@@ -122,7 +194,9 @@ void read_motion(Section& m, Wall& wall, double duration) {
     return;
   }
   c.start = m.number("start", 0.0, Range::non_negative());
-  c.end = m.number("end", std::numeric_limits<double>::infinity(), Range::non_negative());
+  Range end_range = Range::non_negative();
+  end_range.finite = false;  // `end = inf`: never stops, as when `end` is not given
+  c.end = m.number("end", std::numeric_limits<double>::infinity(), end_range);
   if (c.end < c.start) m.error("end", "must not be before start");
   const Vec3 natural = wall.axis0;
   if (*type == "velocity") {
@@ -257,6 +331,10 @@ void read_fill(Section& s, std::size_t index, World& world, std::uint64_t seed, 
       region.radius = s.number("region_radius", Range::positive()).value_or(0.0);
     }
     region.height = s.required_number("height", Range::positive());
+    // Every point of the cylinder lies within |point| + height + radius of the origin: keep that finite.
+    if (region.radius > 0.0 && std::isfinite(region.height) &&
+        !std::isfinite(region.point.norm() + region.height + region.radius + region.volume()))
+      s.error("height", "the cylinder is too large or too far out: its size or its volume is not a finite number");
   } else {
     region.min = s.vec3("min").value_or(Vec3::Zero());
     region.max = s.vec3("max").value_or(Vec3::Zero());
@@ -264,15 +342,39 @@ void read_fill(Section& s, std::size_t index, World& world, std::uint64_t seed, 
     if (!s.has("max")) s.error("max", "missing; expected the high corner [x, y, z]");
     if (s.has("min") && s.has("max") && (region.max - region.min).minCoeff() <= 0.0)
       s.error("max", "must be above min in every coordinate");
+    else if (s.has("min") && s.has("max") && !std::isfinite(region.volume()))
+      s.error("max", "the box is too large: its size or its volume is not a finite number");
   }
   auto count = s.integer("count", Range::closed(1, 1e8));
   if (!count && !s.has("count")) s.error("count", "missing; expected the number of spheres");
   const int mat = material_ref(s, "material", world);
   auto dist = read_radius(s);
   const Vec3 vel = s.vec3("velocity").value_or(Vec3::Zero());
-  const auto attempts = s.integer("max_attempts", Range::closed(1, 1e9)).value_or(20000);
+  // At most 1e6 tries per sphere (about a second when it fails): a jammed fill with 1e9 took many minutes.
+  const auto attempts = s.integer("max_attempts", Range::closed(1, 1e6)).value_or(20000);
   s.finish();
   if (!count || mat < 0 || !dist || !can_place || !s.diagnostics().empty()) return;
+  // Before anything is drawn: the radii must make spheres the engine can move, and `count` of them must be able to
+  // fit. Shrunk to the smallest radius they would still be a packing of equal spheres in the region, and none is
+  // denser than pi / sqrt(18) = 74.05 % (Kepler): a larger count cannot fit, however long the placement tries.
+  using Kind = RadiusDistribution::Kind;
+  const double rmin = dist->kind == Kind::Constant  ? dist->value
+                      : dist->kind == Kind::Uniform ? dist->min
+                                                    : *std::min_element(dist->values.begin(), dist->values.end());
+  const double density = world.materials[mat].density;
+  for (double r : {rmin, dist->largest()})
+    if (const std::string p = sphere_problem(r, density); !p.empty()) {
+      s.error("radius", p);
+      return;
+    }
+  const double least = static_cast<double>(*count) * 4.0 / 3.0 * kPi * rmin * rmin * rmin;
+  if (least > kPi / std::sqrt(18.0) * region.volume()) {
+    s.error("count", fmt::format("{} spheres of radius {} m or more cannot fit in the region: they would fill at "
+                                 "least {:.1f} % of its volume, and no packing of equal spheres fills more than "
+                                 "74 % (random placement jams near 30-38 %): enlarge the region or lower count",
+                                 *count, rmin, 100.0 * least / region.volume()));
+    return;
+  }
   // A stream of its own per fill, so that adding a fill does not change the others.
   Rng rng(seed * 0x9E3779B97F4A7C15ull + index + 1);
   const std::vector<double> radii = dist->draw(static_cast<std::size_t>(*count), rng);
@@ -286,8 +388,7 @@ void read_fill(Section& s, std::size_t index, World& world, std::uint64_t seed, 
                                  pos.size(), radii.size(), 100.0 * vol / region.volume()));
     return;
   }
-  for (std::size_t k = 0; k < pos.size(); ++k)
-    world.particles.add_sphere(pos[k], radii[k], world.materials[mat].density, mat, vel);
+  for (std::size_t k = 0; k < pos.size(); ++k) world.particles.add_sphere(pos[k], radii[k], density, mat, vel);
 }
 
 void read_sphere_file(Section& s, World& world, const fs::path& base) {
@@ -300,23 +401,27 @@ void read_sphere_file(Section& s, World& world, const fs::path& base) {
   if (!path || mat < 0) return;
   const fs::path full = fs::path(*path).is_absolute() ? fs::path(*path) : base / *path;
   std::ifstream in(full);
-  if (!in) {
-    s.error("path", fmt::format("cannot open \"{}\"", full.string()));
+  std::error_code ec;
+  if (!in || fs::is_directory(full, ec)) {
+    s.error("path", fmt::format("cannot open \"{}\"{}", full.string(), in ? " (a folder)" : ""));
     return;
   }
+  const double density = world.materials[mat].density;
   std::string line;
-  int lineno = 0, bad = 0;
+  std::int64_t lineno = 0, bad = 0;
+  std::istringstream ls;
   while (std::getline(in, line)) {
     ++lineno;
     if (auto h = line.find('#'); h != std::string::npos) line.resize(h);
-    std::istringstream ls(line);
+    ls.clear();
+    ls.str(line);
     std::vector<double> vals;
     std::string tok;
     bool ok = true;
     while (ls >> tok) {
       char* end = nullptr;
       const double v = std::strtod(tok.c_str(), &end);
-      if (end == tok.c_str() || *end != '\0' || !std::isfinite(v)) ok = false;
+      if (end == tok.c_str() || end != tok.c_str() + tok.size() || !std::isfinite(v)) ok = false;  // "1\0002" too
       vals.push_back(v);
     }
     if (vals.empty() && ok) continue;
@@ -325,12 +430,13 @@ void read_sphere_file(Section& s, World& world, const fs::path& base) {
     else if (vals.size() != 3 && vals.size() != 4) problem = fmt::format("expected 3 or 4 numbers, got {}", vals.size());
     else if (vals.size() == 3 && !radius) problem = "no radius on the line and no `radius` key in the scene";
     else if (vals.size() == 4 && vals[3] <= 0.0) problem = "radius must be positive";
+    else problem = sphere_problem(vals.size() == 4 ? vals[3] : *radius, density);
     if (!problem.empty()) {
       if (++bad <= 10) s.diagnostics().error(0, "", fmt::format("{}:{}: {}", full.string(), lineno, problem));
       continue;
     }
-    world.particles.add_sphere(Vec3(vals[0], vals[1], vals[2]), vals.size() == 4 ? vals[3] : *radius,
-                               world.materials[mat].density, mat, vel);
+    world.particles.add_sphere(Vec3(vals[0], vals[1], vals[2]), vals.size() == 4 ? vals[3] : *radius, density, mat,
+                               vel);
   }
   if (bad > 10) s.diagnostics().error(0, "", fmt::format("{}: {} bad lines in all", full.string(), bad));
 }
@@ -346,20 +452,32 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   } else {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError(fmt::format("{}: cannot open the scene file", path));
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) throw InputError(fmt::format("{}: is a folder, not a scene file", path));
     scene.text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
+  if (const int line = overlong_key_line(scene.text))
+    throw InputError(fmt::format("{}:{}: a dotted key of more than {} parts (scene keys have a few, e.g. "
+                                 "wall.motion.type)", path, line, kMaxKeyParts));
   toml::table root;
   try {
     root = toml::parse(scene.text, path);
   } catch (const toml::parse_error& e) {
     throw InputError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
   }
-  for (const auto& o : overrides) apply_override(root, o);
+  for (const auto& o : overrides) {
+    try {
+      apply_override(root, o);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: {}", path, e.what()));  // which scene the override was for
+    }
+  }
 
   Diagnostics diag(path);
   Section top(&root, "", diag, 1);
   World& world = scene.world;
-  int dt_line = 0, ids_line = 0;  // for the whole-scene checks below, which run after the sections are read
+  // For the whole-scene checks below, which run after the sections are read.
+  int dt_line = 0, ids_line = 0, duration_line = 0;
 
   // [simulation]
   {
@@ -368,6 +486,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     if (!sec && !top.has("simulation")) diag.error(1, "simulation", "missing [simulation] table (duration is required)");
     scene.duration = s.required_number("duration", Range::positive());
     dt_line = s.line_of("dt");
+    duration_line = s.line_of("duration");
     if (s.has("dt") && s.table()->get("dt")->is_string()) {
       auto v = s.choice("dt", {"auto"});
       scene.dt_auto = true;
@@ -398,7 +517,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     scene.output.progress = s.boolean("progress");
     if (s.has("particle_ids")) {
       ids_line = s.line_of("particle_ids");
-      if (auto ids = s.numbers("particle_ids", Range::non_negative()))
+      if (auto ids = s.numbers("particle_ids", Range::closed(0.0, 9.2e18)))  // ids are int64
         for (double v : *ids) {
           if (v != std::floor(v)) {
             s.error("particle_ids", "ids are whole numbers");
@@ -472,7 +591,12 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     const Vec3 v = s.vec3("velocity").value_or(Vec3::Zero());
     const Vec3 w = s.vec3("angular_velocity").value_or(Vec3::Zero());
     s.finish();
-    if (mat >= 0 && pos && std::isfinite(r)) world.particles.add_sphere(*pos, r, world.materials[mat].density, mat, v, w);
+    if (mat >= 0 && pos && std::isfinite(r)) {
+      if (const std::string p = sphere_problem(r, world.materials[mat].density); !p.empty())
+        s.error("radius", p);
+      else
+        world.particles.add_sphere(*pos, r, world.materials[mat].density, mat, v, w);
+    }
     made(before, s);
   }
   // [[spheres_from_file]]
@@ -538,6 +662,13 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   diag.throw_if_any();
 
   scene.dt_critical = world.critical_time_step();
+  if (!(std::isfinite(scene.dt_critical) && scene.dt_critical > 0.0)) {  // e.g. youngs_modulus = 1e-320
+    diag.error(dt_line, "simulation.dt",
+               fmt::format("the critical time step of this scene is {} s, not a finite positive number: check the "
+                           "radii, densities, Young's moduli and stiffnesses",
+                           scene.dt_critical));
+    diag.throw_if_any();
+  }
   if (scene.dt_auto) {
     scene.dt = scene.dt_safety * scene.dt_critical;
   } else if (scene.dt > scene.dt_critical) {
@@ -546,6 +677,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
                            "sqrt(m/k) of the smallest particle); use dt = \"auto\" or at most {:.6g} s",
                            scene.dt, scene.dt_critical, scene.dt_safety * scene.dt_critical));
   }
+  // steps() must be a count the run can reach (and that fits its integer): at most 1e15 steps.
+  if (diag.empty() && !(scene.dt > 0.0 && scene.duration / scene.dt <= 1e15))
+    diag.error(duration_line, "simulation.duration",
+               fmt::format("{} s in steps of {:.6g} s is more than 1e15 steps: shorten the duration or raise dt",
+                           scene.duration, scene.dt));
   diag.throw_if_any();
   return scene;
 }

@@ -35,7 +35,7 @@ std::string Range::describe() const {
 }
 
 bool Range::contains(double v) const {
-  if (std::isnan(v)) return false;
+  if (std::isnan(v) || (finite && std::isinf(v))) return false;
   if (lo_open ? !(v > lo) : !(v >= lo)) return false;
   if (hi_open ? !(v < hi) : !(v <= hi)) return false;
   return true;

@@ -39,11 +39,13 @@ class Diagnostics {
   std::vector<Diagnostic> errors_;
 };
 
-/// Allowed range of a number. Open bounds exclude the end point.
+/// Allowed range of a number. Open bounds exclude the end point. NaN is never in a range, and neither are the
+/// infinities (`inf`, `-inf` in TOML) unless `finite` is false: an unbounded side means any finite number.
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false, hi_open = false;
+  bool finite = true;
   std::string describe() const;
   bool contains(double v) const;
   static Range any() { return {}; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <unordered_map>
 
@@ -30,7 +31,19 @@ std::vector<double> RadiusDistribution::draw(std::size_t count, Rng& rng) const 
     std::vector<double> w(values.size());
     for (std::size_t k = 0; k < values.size(); ++k)
       w[k] = by_volume ? fractions[k] / (values[k] * values[k] * values[k]) : fractions[k];
-    const double total = std::accumulate(w.begin(), w.end(), 0.0);
+    double total = std::accumulate(w.begin(), w.end(), 0.0);
+    if (!(std::isfinite(total) && total > 0.0)) {
+      // The weights overflow (fractions near 1e308, or tiny radii by volume): the same ratios from logarithms,
+      // scaled so that the largest weight is 1.
+      double top = -std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < values.size(); ++k) {
+        w[k] = fractions[k] > 0.0 ? std::log(fractions[k]) - (by_volume ? 3.0 * std::log(values[k]) : 0.0)
+                                  : -std::numeric_limits<double>::infinity();
+        top = std::max(top, w[k]);
+      }
+      for (double& x : w) x = std::exp(x - top);
+      total = std::accumulate(w.begin(), w.end(), 0.0);
+    }
     // Deterministic counts by largest remainder, then a seeded shuffle is not needed: order is sorted anyway.
     std::vector<std::size_t> n(values.size());
     std::vector<std::pair<double, std::size_t>> rem;
@@ -57,7 +70,14 @@ struct Grid {
   static std::int64_t key(std::int64_t a, std::int64_t b, std::int64_t c) {
     return ((a & 0x1fffff) << 42) | ((b & 0x1fffff) << 21) | (c & 0x1fffff);
   }
-  std::int64_t coord(double v) const { return static_cast<std::int64_t>(std::floor(v / h)); }
+  /// The cell index of a coordinate, clamped to +-2^62 so that a sphere far out (x = 1e300) stays defined: the
+  /// far cells merge into one, which costs time there but never misses a neighbour.
+  std::int64_t coord(double v) const {
+    double c = std::floor(v / h);
+    if (!(c >= -0x1p62)) c = -0x1p62;  // NaN too
+    if (!(c <= 0x1p62)) c = 0x1p62;
+    return static_cast<std::int64_t>(c);
+  }
 };
 }  // namespace
 
