@@ -621,10 +621,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     }
   }
   top.finish();
-  diag.throw_if_any();
 
-  // Whole-scene checks.
-  if (world.particles.size() == 0)
+  // Whole-scene checks, reported together with the errors above (so that `pavedem check` lists everything at
+  // once). They judge what could be built: fills are not placed once an error is found, so the empty-scene check
+  // waits for a clean file.
+  if (world.particles.size() == 0 && diag.empty())
     diag.error(0, "", "the scene has no particles: add [[sphere]], [[spheres_from_file]] or [[fill]]");
   for (const std::string& m : world.missing_interactions())
     diag.error(0, "interaction", fmt::format("no [[interaction]] for {}", m));
