@@ -184,8 +184,7 @@ Vec3 unit(Section& s, const std::string& key, const Vec3& fallback) {
   return v->normalized();
 }
 
-void read_motion(Section& m, Wall& wall, double duration) {
-  (void)duration;
+void read_motion(Section& m, Wall& wall) {
   MotionComponent c;
   auto type = m.choice("type", {"velocity", "rotation", "vibration", "servo"});
   if (!type) {
@@ -240,7 +239,7 @@ void read_motion(Section& m, Wall& wall, double duration) {
   wall.motion.components.push_back(c);
 }
 
-void read_wall(Section& s, std::size_t index, World& world, double duration) {
+void read_wall(Section& s, std::size_t index, World& world) {
   Wall w;
   w.name = s.string("name").value_or(std::to_string(index));
   auto kind = s.choice("kind", {"plane", "disc", "cylinder"});
@@ -269,7 +268,7 @@ void read_wall(Section& s, std::size_t index, World& world, double duration) {
   }
   w.point = w.point0;
   w.axis = w.axis0;
-  for (Section& m : s.subs("motion")) read_motion(m, w, duration);
+  for (Section& m : s.subs("motion")) read_motion(m, w);
   s.finish();
   world.walls.push_back(std::move(w));
 }
@@ -488,9 +487,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     dt_line = s.line_of("dt");
     duration_line = s.line_of("duration");
     if (s.has("dt") && s.table()->get("dt")->is_string()) {
-      auto v = s.choice("dt", {"auto"});
+      s.choice("dt", {"auto"});  // the only string allowed; anything else is reported there
       scene.dt_auto = true;
-      (void)v;
     } else if (auto dt = s.number("dt", Range::positive())) {
       scene.dt_auto = false;
       scene.dt = *dt;
@@ -609,7 +607,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   // [[wall]]
   {
     auto walls = top.subs("wall");
-    for (std::size_t k = 0; k < walls.size(); ++k) read_wall(walls[k], k, world, scene.duration);
+    for (std::size_t k = 0; k < walls.size(); ++k) read_wall(walls[k], k, world);
   }
   // [[fill]] last: it avoids every sphere placed before it. Placement is skipped once anything is wrong.
   {

@@ -463,13 +463,9 @@ std::string World::stability_problem(double max_overlap) const {
 }
 
 void World::check_finite() const {
-  const Particles& P = particles;
-  for (std::size_t p = 0; p < P.size(); ++p)
-    if (!P.x[p].allFinite() || !P.v[p].allFinite() || !P.omega[p].allFinite())
-      throw SimulationError(fmt::format(
-          "particle {} has a non-finite state at t = {:.9g} s (position [{}, {}, {}]); the time step is likely too "
-          "large for the contact stiffness, or a wall is too soft",
-          P.id[p], time_, P.x[p].x(), P.x[p].y(), P.x[p].z()));
+  // No overlap limit: only non-finite states and run-away particles.
+  if (const std::string problem = stability_problem(std::numeric_limits<double>::infinity()); !problem.empty())
+    throw SimulationError(problem);
 }
 
 }  // namespace pavedem

@@ -71,7 +71,7 @@ class World {
   const ContactSet& wall_contacts() const { return pw_; }
   std::size_t active_contacts() const;
   Energy energy() const;
-  /// Throws SimulationError naming the first particle with a non-finite position or velocity.
+  /// Throws SimulationError naming the first particle with a non-finite state or far outside all walls.
   void check_finite() const;
   /// Signs of an unstable run, as a message naming the particle, its position, the time and the likely cause, or
   /// "" when none: a non-finite state, an overlap above `max_overlap` times the smaller radius (particle or wall), a
