@@ -46,6 +46,15 @@ template <long kStride>
       bvn[kBlock];
   for (std::size_t c0 = begin; c0 < end; c0 += kBlock) {
     const std::size_t m = std::min(kBlock, end - c0);
+    // The next block's partners: their data is near in memory (Morton order) but not always in L2 on large beds.
+    for (std::size_t c = c0 + kBlock, ce = std::min(end, c0 + 2 * kBlock); c < ce; ++c) {
+      const std::size_t j = J[c];
+      __builtin_prefetch(X + 3 * j);
+      __builtin_prefetch(V + 3 * j);
+      __builtin_prefetch(W + 3 * j);
+      __builtin_prefetch(R + j);
+      __builtin_prefetch(M + j);
+    }
 #pragma omp simd
     for (std::size_t q = 0; q < m; ++q) {
       const std::size_t c = c0 + q;
