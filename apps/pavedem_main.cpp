@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "pavedem/fusion/synthetic.hpp"
 #include "pavedem/io/analyze.hpp"
 #include "pavedem/io/run.hpp"
 #include "pavedem/io/scene.hpp"
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string(PAVEDEM_VERSION));
   app.require_subcommand(1);
 
-  std::string scene_path, out_dir, run_dir, checkpoint_every;
+  std::string scene_path, out_dir, run_dir, checkpoint_every, sensor_stream;
   int threads = 0;
   std::vector<std::string> overrides;
 
@@ -33,10 +34,28 @@ int main(int argc, char** argv) {
   run->add_option("--checkpoint-every", checkpoint_every,
                   "write a checkpoint every so many simulated seconds (0.05) or wall minutes (10min)");
 
+  run->add_option("--sensor-stream", sensor_stream,
+                  "fuse live sensor rows from SRC: '-' standard input, a named pipe, or tcp:PORT (127.0.0.1 only); "
+                  "the scene's [fusion] settings apply (defaults without one)");
   CLI::App* resume = app.add_subcommand("resume", "continue a run from the checkpoint in its run folder");
   resume->add_option("run_dir", run_dir, "run folder holding checkpoint.bin")->required();
   resume->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
   resume->add_option("--checkpoint-every", checkpoint_every, "as for run");
+  resume->add_option("--sensor-stream", sensor_stream, "as for run: a live stream for a run with [fusion]");
+  pavedem::fusion::SyntheticOptions synth;
+  std::string synth_in, synth_out;
+  bool synth_no_omega = false;
+  CLI::App* mklab = app.add_subcommand("make-lab-file",
+                                       "a synthetic lab sensor file: a run's sensors.csv plus Gaussian noise (twin "
+                                       "experiments of the fusion)");
+  mklab->add_option("input", synth_in, "a run folder (its sensors.csv) or a sensor CSV")->required();
+  mklab->add_option("--out", synth_out, "the lab file to write")->required();
+  mklab->add_option("--angle-noise", synth.angle_noise_deg, "standard deviation of the angle noise, deg (0.1)")
+      ->check(CLI::NonNegativeNumber);
+  mklab->add_option("--omega-noise", synth.omega_noise_deg_s, "standard deviation of the rate noise, deg/s (1)")
+      ->check(CLI::NonNegativeNumber);
+  mklab->add_flag("--no-omega", synth_no_omega, "leave the angular velocity columns out");
+  mklab->add_option("--seed", synth.seed, "seed of the noise (1)");
 
   CLI::App* check = app.add_subcommand("check", "validate a scene and print what would run");
   check->add_option("scene", scene_path, "scene file (TOML); none: the built-in default");
@@ -47,6 +66,8 @@ int main(int argc, char** argv) {
   CLI::App* analyze = app.add_subcommand("analyze", "compute the measures of docs/analysis.md, plots and report.html");
   analyze->add_option("run_dir", aopt.run_dir, "run folder to analyse");
   analyze->add_option("--sensor-file", aopt.sensor_file, "lab sensor CSV (time,angle_x_deg,angle_y_deg,angle_z_deg,...)");
+  analyze->add_option("--baseline", aopt.baseline,
+                      "an unfused run of the same scene: the original model in the comparison of a fused run");
   analyze->add_option("--rpm", aopt.rpm, "lab gyration speed, rev/min (default: from the run, else 30)")
       ->check(CLI::PositiveNumber);
   analyze->add_option("--out", aopt.out_dir, "results folder (default: the run folder, or LAB_analysis beside the file)");
@@ -98,6 +119,14 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "pavedem: analysis warning: %s\n", e.what());
       }
     };
+    if (mklab->parsed()) {
+      synth.omega = !synth_no_omega;
+      const std::string in = std::filesystem::is_directory(synth_in) ? synth_in + "/sensors.csv" : synth_in;
+      const std::size_t rows = pavedem::fusion::make_lab_file(in, synth_out, synth);
+      std::fprintf(stderr, "pavedem: %zu rows written to %s\n", rows, synth_out.c_str());
+      return 0;
+    }
+    opt.sensor_stream = sensor_stream;
     if (resume->parsed()) {
       report(pavedem::io::resume_run(run_dir, opt), run_dir);
       analyze_run(run_dir);
@@ -118,8 +147,14 @@ int main(int argc, char** argv) {
     if (builtin)
       std::fputs(fmt::format("pavedem: no scene given: running the built-in default (examples/default.toml), a "
                              "gyratory specimen with two sensors, into {}\n", opt.out_dir).c_str(), stderr);
+    if (!sensor_stream.empty()) {
+      if (!scene.gyratory || scene.gyratory->sensors.empty())
+        throw pavedem::InputError(fmt::format("--sensor-stream: {} has no gyratory specimen with sensors to fuse into",
+                                              builtin ? "the built-in default" : scene_path));
+      if (!scene.fusion) scene.fusion.emplace();  // the [fusion] defaults
+      scene.fusion->settings.stream = sensor_stream;
+    }
     report(pavedem::io::run_scene(scene, opt), opt.out_dir);
-    if (!scene.gyratory) analyze_run(opt.out_dir);
     if (scene.gyratory)
       std::fputs(fmt::format("pavedem: gyratory results in {0}: gyrations.csv (height, %Gmm per gyration), layers.csv, "
                              "sensors.csv, summary.json; snapshots in {0}/gyrations.pvd\n", opt.out_dir).c_str(),

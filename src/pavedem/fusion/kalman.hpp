@@ -1,6 +1,6 @@
 // Kalman-filter fusion of a sensor particle's rotation state with lab measurements, and the Shepard spread of the
 // innovations to other particles (seed 000 section 2.3; shared/reference/physics.md "Kalman filter fusion").
-// Building blocks for issue 8; the run-time coupling to a gyratory run comes with that issue.
+// fusion.hpp couples them to a running gyratory simulation.
 #pragma once
 
 #include <Eigen/Dense>
@@ -39,6 +39,7 @@ class RotationKalman {
   const Mat6& gain() const { return K_; }
   const Mat6& covariance() const { return P_; }
   void set_state(const Vec6& x) { x_ = x; }
+  void set_covariance(const Mat6& P) { P_ = P; }
 
  private:
   Mat6 A_, Q_, R_, P_, P_pred_, K_;

@@ -17,6 +17,7 @@
 #include "pavedem/analysis/network.hpp"
 #include "pavedem/analysis/rotation.hpp"
 #include "pavedem/analysis/sensor_file.hpp"
+#include "pavedem/fusion/fusion.hpp"
 #include "pavedem/core/types.hpp"
 #include "pavedem/io/output.hpp"
 #include "pavedem/io/report_py.hpp"
@@ -85,6 +86,141 @@ json fit_json(const analysis::SensorSummary& s) {
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+/// The lab-time length of a gyration and the lab time at which gyration 0 began, from a run's gyrations.csv.
+bool gyration_timing(Table& gyr, double& cycle, double& t0) {
+  if (!gyr.has("gyration") || !gyr.has("lab_time") || gyr.rows < 2) return false;
+  const auto& n = gyr.col["gyration"];
+  const auto& lt = gyr.col["lab_time"];
+  cycle = analysis::median_step(lt) / std::max(1.0, analysis::median_step(n));
+  if (!(cycle > 0.0)) return false;
+  t0 = lt[0] - n[0] * cycle;
+  return true;
+}
+
+fusion::LabSeries as_lab_series(const analysis::SensorSeries& s, double shift) {
+  fusion::LabSeries l;
+  for (double t : s.t) l.t.push_back(t - shift);
+  l.angle = s.angle;
+  return l;
+}
+
+/// Root mean square over the model's samples (within the measurement's time span) of the angle difference, combined
+/// over the three axes: sqrt(mean(dx^2 + dy^2 + dz^2)), deg.
+double rms_angle_error(const analysis::SensorSeries& model, const fusion::LabSeries& meas) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  if (meas.t.size() < 2) return std::nan("");
+  for (std::size_t k = 0; k < model.t.size(); ++k) {
+    if (model.t[k] < meas.t.front() || model.t[k] > meas.t.back()) continue;
+    const Vec3 m = meas.angle_at(model.t[k]);
+    for (int a = 0; a < 3; ++a) sum += (model.angle[a][k] - m[a]) * (model.angle[a][k] - m[a]);
+    ++n;
+  }
+  return n ? std::sqrt(sum / static_cast<double>(n)) : std::nan("");
+}
+
+/// Fusion comparison (issue 8; seed 000 Figs. 10-14, Table 5): the fused model (this run), the measurement it was
+/// fused with, and the unfused model of the same scene (--baseline), per fused sensor: relative rotation curves,
+/// transition cycle, stabilised and percent relative rotation, and the angle error against the measurement.
+void compare_fusion(const AnalyzeOptions& o, const json& run_summary, double cycle, double t0, json& j,
+                    AnalyzeResult& res) {
+  const json& fu = run_summary["fusion"];
+  const fs::path run(o.run_dir);
+  std::vector<std::string> names, labs;
+  if (fu.contains("sensors")) names = fu["sensors"].get<std::vector<std::string>>();
+  if (fu.contains("lab_sensors")) labs = fu["lab_sensors"].get<std::vector<std::string>>();
+  const double offset = fu.value("time_offset_s", 0.0);
+  // The measurement: the lab file when there was one (all its samples), else what fusion.csv recorded of a stream.
+  std::map<std::string, analysis::SensorSeries> meas;
+  std::string meas_source;
+  const std::string lab_file = o.sensor_file.empty() ? fu.value("lab_file", std::string()) : o.sensor_file;
+  if (!lab_file.empty() && fs::exists(lab_file)) {
+    meas = analysis::read_sensor_file(lab_file).sensors;
+    meas_source = lab_file;
+  } else if (fs::exists(run / "fusion.csv")) {
+    meas_source = (run / "fusion.csv").string() + " (measured_deg at the updates)";
+    std::ifstream in(run / "fusion.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {  // time,sensor,axis,predicted,measured,...
+      std::vector<std::string> c;
+      std::stringstream ls(line);
+      for (std::string cell; std::getline(ls, cell, ',');) c.push_back(cell);
+      if (c.size() < 5) continue;
+      analysis::SensorSeries& s = meas[c[1]];
+      const int a = c[2] == "x" ? 0 : (c[2] == "y" ? 1 : 2);
+      if (a == 0) s.t.push_back(std::strtod(c[0].c_str(), nullptr) + offset);
+      if (s.angle[a].size() < s.t.size()) s.angle[a].push_back(std::strtod(c[4].c_str(), nullptr));
+    }
+    labs = names;  // fusion.csv names the model's sensors
+  }
+  std::map<std::string, analysis::SensorSeries> fused, original;
+  if (fs::exists(run / "sensors.csv")) fused = analysis::read_sensor_file((run / "sensors.csv").string()).sensors;
+  double bcycle = cycle, bt0 = t0;
+  if (!o.baseline.empty()) {
+    const fs::path b(o.baseline);
+    if (!fs::exists(b / "sensors.csv")) {
+      res.warnings.push_back(fmt::format("--baseline {}: no sensors.csv", o.baseline));
+    } else {
+      original = analysis::read_sensor_file((b / "sensors.csv").string()).sensors;
+      if (auto g = read_table(b / "gyrations.csv"); !g || !gyration_timing(*g, bcycle, bt0))
+        res.warnings.push_back(fmt::format("--baseline {}: no gyration timing; the fused run's is used", o.baseline));
+    }
+  }
+  json out;
+  out["measurement"] = meas_source;
+  out["baseline"] = o.baseline.empty() ? json(nullptr) : json(o.baseline);
+  std::string rows;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string& name = names[k];
+    const std::string lab = k < labs.size() ? labs[k] : name;
+    auto mi = meas.find(lab);
+    if (mi == meas.end() && meas.size() == 1) mi = meas.begin();
+    if (mi == meas.end() || !fused.count(name)) {
+      res.warnings.push_back(fmt::format("fusion comparison: no measurement or model record of sensor {}", name));
+      continue;
+    }
+    // The measurement on the run's lab clock.
+    analysis::SensorSeries m = mi->second;
+    for (double& t : m.t) t -= offset;
+    const fusion::LabSeries ml = as_lab_series(mi->second, offset);
+    const analysis::SensorSummary sm = analysis::summarise_sensor(name, m.t, m.angle, cycle, t0);
+    const analysis::SensorSummary sf = analysis::summarise_sensor(name, fused[name].t, fused[name].angle, cycle, t0);
+    json e;
+    e["lab_sensor"] = mi->first;
+    e["measured"] = fit_json(sm);
+    e["fused"] = fit_json(sf);
+    e["rms_angle_error_deg"]["fused"] = number_or_null(rms_angle_error(fused[name], ml));
+    std::optional<analysis::SensorSummary> so;
+    if (original.count(name)) {
+      so = analysis::summarise_sensor(name, original[name].t, original[name].angle, bcycle, bt0);
+      e["original"] = fit_json(*so);
+      e["rms_angle_error_deg"]["original"] = number_or_null(rms_angle_error(original[name], ml));
+      const double a = rms_angle_error(fused[name], ml), b = rms_angle_error(original[name], ml);
+      e["rms_error_fused_over_original"] = number_or_null(a / b);
+      e["transition_cycle_error"] = {{"fused", sf.transition_cycle - sm.transition_cycle},
+                                     {"original", so->transition_cycle - sm.transition_cycle}};
+    }
+    out["sensors"][name] = e;
+    auto find = [](const analysis::SensorSummary& s, int c, bool percent) -> std::string {
+      for (std::size_t q = 0; q < s.cycles.size(); ++q)
+        if (s.cycles[q].cycle == c) return fmt::format("{:.9g}", percent ? s.percent[q] : s.cycles[q].combined);
+      return "";
+    };
+    int last = 0;
+    for (const auto* s : {&sm, &sf}) last = std::max(last, s->cycles.empty() ? 0 : s->cycles.back().cycle);
+    if (so && !so->cycles.empty()) last = std::max(last, so->cycles.back().cycle);
+    for (int c = 1; c <= last; ++c)
+      rows += fmt::format("{},{},{},{},{},{},{},{}\n", name, c, find(sm, c, false), find(sf, c, false),
+                          so ? find(*so, c, false) : "", find(sm, c, true), find(sf, c, true),
+                          so ? find(*so, c, true) : "");
+  }
+  j["fusion"] = out;
+  write_atomic((run / "fusion_comparison.csv").string(),
+               "sensor,gyration,rr_measured_deg,rr_fused_deg,rr_original_deg,percent_rr_measured,percent_rr_fused,"
+               "percent_rr_original\n" + rows);
+}
+
 }  // namespace
 
 AnalyzeResult analyze(const AnalyzeOptions& o) {
@@ -132,16 +268,7 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
   std::optional<Table> gyr;
   if (!o.run_dir.empty()) gyr = read_table(fs::path(o.run_dir) / "gyrations.csv");
   double model_cycle = 0.0, model_t0 = 0.0;
-  bool model_timing = false;
-  if (gyr && gyr->has("gyration") && gyr->has("lab_time") && gyr->rows >= 2) {
-    const auto& n = gyr->col["gyration"];
-    const auto& lt = gyr->col["lab_time"];
-    model_cycle = analysis::median_step(lt) / std::max(1.0, analysis::median_step(n));
-    if (model_cycle > 0.0) {
-      model_t0 = lt[0] - n[0] * model_cycle;
-      model_timing = true;
-    }
-  }
+  const bool model_timing = gyr && gyration_timing(*gyr, model_cycle, model_t0);
   if (gyr && gyr->has("gyration") && gyr->has("gmm_percent") && gyr->has("height_mm")) {
     std::vector<analysis::GyrationPoint> pts;
     for (std::size_t k = 0; k < gyr->rows; ++k)
@@ -205,6 +332,10 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
                      {"angles_from_quaternion", f.from_quaternion}};
     add_sensors(f, "lab", 60.0 / rpm, std::nullopt, both ? "lab:" : "");
   }
+  if (!o.run_dir.empty() && run_summary.contains("fusion") && model_timing)
+    compare_fusion(o, run_summary, model_cycle, model_t0, j, res);
+  else if (!o.baseline.empty())
+    res.warnings.push_back("--baseline is for a run with [fusion] and its gyration timing: ignored");
   // Sensor heights from the run's summary: stabilised relative rotation against height (seed 000 Fig. 9).
   if (!o.run_dir.empty() && j.contains("sensors")) {
     std::vector<double> hs, rs;

@@ -11,6 +11,8 @@ namespace pavedem::io {
 struct AnalyzeOptions {
   std::string run_dir;      ///< a run folder (sensors.csv, gyrations.csv, layers.csv, contacts_*.csv), or empty
   std::string sensor_file;  ///< a lab SmartRock/SmartKli CSV file, or empty
+  /// An unfused run of the same model (the "original model" of a fusion comparison), or empty.
+  std::string baseline;
   double rpm = 0.0;         ///< lab gyration speed; 0 = from the run's gyrations.csv, else 30
   std::string out_dir;      ///< default: run_dir, or "<lab file stem>_analysis" beside the lab file
   int n_ini = 8, n_des = 100, n_max = 160;

@@ -41,7 +41,8 @@ void GyratoryFiles::load(BinaryReader& r) {
   r.get(wall_at_first);
 }
 
-GyratoryRecorder::GyratoryRecorder(const GyratoryCompactor& g, const std::string& dir, const GyratoryFiles* resume)
+GyratoryRecorder::GyratoryRecorder(const GyratoryCompactor& g, const std::string& dir, const GyratoryFiles* resume,
+                                   const fusion::SensorFusion* fusion)
     : dir_(dir) {
   auto open = [&](const char* name, const char* header, int k) {
     const std::string path = dir + "/" + name;
@@ -55,18 +56,30 @@ GyratoryRecorder::GyratoryRecorder(const GyratoryCompactor& g, const std::string
                   "time,sensor,angle_x_deg,angle_y_deg,angle_z_deg,omega_x,omega_y,omega_z,acc_x,acc_y,acc_z,"
                   "stress_x_kpa,stress_y_kpa,stress_z_kpa",
                   2);
+  if (!g.tracked_ids.empty()) tracked_ = open("tracked.csv", "time,particle,sensor,angle_x_deg,angle_y_deg,angle_z_deg", 3);
+  if (fusion) fusion_ = open("fusion.csv", fusion::SensorFusion::kCsvHeader, 4);
   if (resume) f_ = *resume;
-  (void)g;
 }
 
-int GyratoryRecorder::after_step(World& w, GyratoryCompactor& g) {
+int GyratoryRecorder::after_step(World& w, GyratoryCompactor& g, fusion::SensorFusion* fusion) {
   const int n = g.after_step(w);
   const double t = w.time(), dt = w.dt();
-  if (g.recording()) {
+  if (g.recording() && fusion && fusion->due(g.lab_time(t))) {
     std::string rows;
+    fusion->update(w, g, g.lab_time(t), rows);
+    if (!rows.empty()) fusion_.write(rows);
+  }
+  if (g.recording()) {
+    std::string rows, tracked;
     for (std::size_t k = 0; k < g.sensors.size(); ++k) {
       if (t < g.next_sample(k) - 0.5 * dt) continue;
       const double lab = g.lab_time(t);
+      for (std::size_t m = 0; m < g.tracked_ids.size(); ++m) {
+        if (g.tracked_sensor[m] != k) continue;
+        const Vec3 a = g.read_tracked(w, m);
+        fmt::format_to(std::back_inserter(tracked), "{:.9g},{},{},{:.9g},{:.9g},{:.9g}\n", lab, g.tracked_ids[m],
+                       g.sensors[k].name, a.x(), a.y(), a.z());
+      }
       const SensorReading s = g.read_sensor(w, k);
       fmt::format_to(std::back_inserter(rows),
                      "{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", lab,
@@ -75,6 +88,7 @@ int GyratoryRecorder::after_step(World& w, GyratoryCompactor& g) {
                      s.stress_kpa.y(), s.stress_kpa.z());
     }
     if (!rows.empty()) sensors_.write(rows);
+    if (!tracked.empty()) tracked_.write(tracked);
   }
   if (n < 0) return n;
   const double h = g.height(w), force = g.ram_force(w);
@@ -123,6 +137,8 @@ void GyratoryRecorder::mark(GyratoryFiles& f) {
   f_.csv_size[0] = gyrations_.size();
   f_.csv_size[1] = layers_.size();
   f_.csv_size[2] = sensors_.size();
+  if (tracked_.is_open()) tracked_.flush(), f_.csv_size[3] = tracked_.size();
+  if (fusion_.is_open()) fusion_.flush(), f_.csv_size[4] = fusion_.size();
   f = f_;
 }
 

@@ -73,7 +73,7 @@ struct RunState {
 };
 
 constexpr char kMagic[8] = {'P', 'V', 'D', 'M', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kFormat = 2;  // 2: motion start/end/pivot, gyratory compactor state
+constexpr std::uint32_t kFormat = 3;  // 2: motion start/end/pivot, gyratory compactor state; 3: tracked, fusion
 
 void put_series(BinaryWriter& w, const Series& s) {
   w.put<std::uint64_t>(s.size());
@@ -106,6 +106,7 @@ std::string checkpoint_image(const Scene& scene, const RunState& st) {
   st.gyr.save(w);
   scene.world.save_state(w);
   if (scene.gyratory) scene.gyratory->save(w);
+  if (scene.fusion) scene.fusion->save(w);
   BinaryWriter file;
   for (char c : kMagic) file.put(c);
   file.put(kFormat);
@@ -261,7 +262,8 @@ RunSummary run_loop(Scene& scene, const RunOptions& options, RunState st, bool r
   World& world = scene.world;
   Recorder rec(scene, options.out_dir, resumed ? &st : nullptr);
   std::optional<GyratoryRecorder> grec;
-  if (scene.gyratory) grec.emplace(*scene.gyratory, options.out_dir, resumed ? &st.gyr : nullptr);
+  fusion::SensorFusion* fusion = scene.gyratory && scene.fusion ? &*scene.fusion : nullptr;
+  if (scene.gyratory) grec.emplace(*scene.gyratory, options.out_dir, resumed ? &st.gyr : nullptr, fusion);
   auto mark = [&] {
     rec.mark(st);
     if (grec) grec->mark(st.gyr);
@@ -316,8 +318,8 @@ RunSummary run_loop(Scene& scene, const RunOptions& options, RunState st, bool r
     world.step();
     bool stop = false;
     if (grec) {
-      if (grec->after_step(world, *scene.gyratory) == 0) grec->files().wall_at_first = elapsed();
-      stop = scene.gyratory->finished();
+      if (grec->after_step(world, *scene.gyratory, fusion) == 0) grec->files().wall_at_first = elapsed();
+      stop = scene.gyratory->finished() || (fusion && fusion->wants_stop());
     }
     if (due(st.next_sample) || (scene.output.vtk_every > 0.0 && due(st.next_vtk))) outputs(false);
     if (options.checkpoint_sim > 0 && due(next_ckpt_sim)) {
@@ -348,6 +350,7 @@ RunSummary run_loop(Scene& scene, const RunOptions& options, RunState st, bool r
                             scene.gyratory->state.phase == GyratoryCompactor::Phase::Gyrating
                                 ? fmt::format("{}/{}", scene.gyratory->state.gyration, scene.gyratory->settings.gyrations)
                                 : "");
+        if (fusion && scene.gyratory->recording()) gyr += " | " + fusion->status();
         std::fprintf(stderr, "\r[pavedem] t = %.6g / %.6g s | %.0f steps/s | %zu contacts%s | left %s   ",
                      world.time(), scene.duration, rate, world.active_contacts(), gyr.c_str(),
                      hms(static_cast<double>(total - s - 1) / rate).c_str());
@@ -390,6 +393,7 @@ RunSummary run_loop(Scene& scene, const RunOptions& options, RunState st, bool r
   j["energy_final"] = {{"kinetic", e.kinetic}, {"rotational", e.rotational}, {"potential", e.potential},
                        {"elastic", e.elastic}};
   if (grec) j["gyratory"] = grec->summary(world, *scene.gyratory, wall);
+  if (fusion) j["fusion"] = fusion->summary();
   write_atomic(options.out_dir + "/summary.json", j.dump(2) + "\n");
   return sum;
 }
@@ -445,6 +449,7 @@ RunSummary run_scene(Scene& scene, const RunOptions& options) {
     }
   }
   scene.world.initialize(scene.dt);
+  if (scene.fusion) scene.fusion->open(*scene.gyratory);
   return run_loop(scene, options, RunState{}, false);
 }
 
@@ -458,6 +463,11 @@ RunSummary resume_run(const std::string& run_dir, RunOptions options) {
   try {
     scene.world.restore_state(r);
     if (scene.gyratory) scene.gyratory->restore(r);
+    if (scene.fusion) {
+      scene.fusion->settings.stream = options.sensor_stream;
+      scene.fusion->open(*scene.gyratory);
+      scene.fusion->restore(r);
+    }
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: {}", path, e.what()));
   }

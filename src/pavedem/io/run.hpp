@@ -13,6 +13,7 @@ struct RunOptions {
   double checkpoint_sim = 0.0;    ///< write a checkpoint every this many simulated seconds (0 = never)
   double checkpoint_wall = 0.0;   ///< ... or every this many wall-clock seconds (0 = never)
   bool handle_signals = true;     ///< SIGINT/SIGTERM write a checkpoint and stop (InterruptedError)
+  std::string sensor_stream;      ///< resume: the live sensor stream to fuse from (--sensor-stream), if any
 };
 
 /// Parses a --checkpoint-every value: "0.05" or "0.05s" (simulated seconds) or "10min" (wall-clock minutes).

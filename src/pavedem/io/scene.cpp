@@ -532,6 +532,7 @@ bool read_gyratory(Section& top, World& world, GyratoryCompactor& g) {
   marks.erase(std::unique(marks.begin(), marks.end()), marks.end());
   st.layers_at = gyration_list("layers_at", marks);
   st.vtk_at = gyration_list("vtk_at", {0, st.gyrations});
+  st.track_near = static_cast<int>(c.integer("track_near", Range::closed(0, 1000)).value_or(0));
   c.finish();
 
   // The mix.
@@ -659,6 +660,56 @@ bool read_gyratory(Section& top, World& world, GyratoryCompactor& g) {
     m.error("fines_cutoff_mm", "no aggregate is coarser than the cut-off: nothing would be simulated as stones");
   return diag.errors().size() == errors_before;
 }
+/// [fusion]: the Kalman fusion of lab sensor records into the gyratory run (docs/config.md, "Sensor fusion").
+void read_fusion(Section& f, const fs::path& base, const GyratoryCompactor* g, fusion::SensorFusion& out) {
+  fusion::FusionSettings& st = out.settings;
+  if (auto lab = f.string("lab_file")) {
+    const fs::path full = fs::path(*lab).is_absolute() ? fs::path(*lab) : base / *lab;
+    std::error_code ec;
+    if (!fs::is_regular_file(full, ec)) f.error("lab_file", fmt::format("cannot open \"{}\"", full.string()));
+    st.lab_file = full.string();
+  }
+  st.rate = f.number("rate", 16.0, Range::positive());
+  st.start = f.number("start", 0.0, Range::non_negative());
+  st.end = f.number("end", 1e300, Range::positive());
+  if (st.end <= st.start) f.error("end", fmt::format("{:g} s is not after start = {:g} s", st.end, st.start));
+  st.time_offset = f.number("time_offset", 0.0, Range::any());
+  st.q_angle = f.number("q_angle", 1.0, Range::non_negative());
+  st.q_omega = f.number("q_omega", 100.0, Range::non_negative());
+  st.r_angle = f.number("r_angle", 0.01, Range::positive());
+  st.r_omega = f.number("r_omega", 1.0, Range::positive());
+  st.r_cov = f.number("r_cov", 0.0, Range::any());
+  if (st.r_cov * st.r_cov >= st.r_angle * st.r_omega)
+    f.error("r_cov", fmt::format("{:g} makes R not positive definite: |r_cov| must be below sqrt(r_angle r_omega) = "
+                                 "{:g}", st.r_cov, std::sqrt(st.r_angle * st.r_omega)));
+  st.estimate_r = f.boolean("estimate_r").value_or(false);
+  st.lowpass_hz = f.number("lowpass_hz", 0.0, Range::non_negative());
+  if (st.lowpass_hz > 0.0 && g)
+    for (const SensorSpec& k : g->sensors)
+      if (st.lowpass_hz >= 0.5 * k.rate)
+        f.error("lowpass_hz", fmt::format("{:g} Hz is not below half the sample rate of sensor \"{}\" ({:g} Hz)",
+                                          st.lowpass_hz, k.name, k.rate));
+  st.shepard_power = f.number("shepard_power", 2.0, Range::positive());
+  st.cutoff = f.number("cutoff", 0.0, Range::non_negative());
+  const std::string correct = f.choice("correct", {"all", "sensors"}).value_or("all");
+  st.correct = correct == "sensors" ? fusion::FusionSettings::Correct::Sensors : fusion::FusionSettings::Correct::All;
+  st.correct_omega = f.boolean("correct_omega").value_or(true);
+  st.stop_at_stream_end = f.choice("on_stream_end", {"continue", "stop"}).value_or("continue") == "stop";
+  st.stream_timeout = f.number("stream_timeout", 0.0, Range::non_negative());
+  if (auto m = f.sub("map")) {
+    if (const toml::table* t = m->table())
+      for (const auto& [k, v] : *t) {
+        const std::string key(k.str());
+        if (auto name = m->string(key)) st.map[key] = *name;
+        if (g && std::none_of(g->sensors.begin(), g->sensors.end(), [&](const SensorSpec& s) { return s.name == key; }))
+          m->error(key, fmt::format("the scene has no sensor \"{}\"", key));
+      }
+    m->finish();
+  }
+  if (g && g->sensors.empty()) f.error("lab_file", "the scene has no [[sensor]] to fuse measurements into");
+  f.finish();
+}
+
 }  // namespace
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides, const std::string* text) {
@@ -865,6 +916,20 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   } else if (top.has("sensor")) {
     diag.error(top.line_of("sensor"), "sensor", "sensors belong to a gyratory specimen: add [mix] and [gyratory]");
     top.touch("sensor");
+  }
+  // [fusion]: only with a gyratory specimen and its sensors.
+  if (auto f = top.sub("fusion")) {
+    fusion::SensorFusion fu;
+    const bool enabled = f->boolean("enabled").value_or(true);
+    if (!top.has("gyratory")) {
+      f->error("enabled", "sensor fusion needs a gyratory specimen with sensors: add [mix], [gyratory] and [[sensor]]");
+      f->finish({"lab_file", "rate", "start", "end", "time_offset", "q_angle", "q_omega", "r_angle", "r_omega", "r_cov",
+                 "estimate_r", "lowpass_hz", "shepard_power", "cutoff", "correct", "correct_omega", "on_stream_end",
+                 "stream_timeout", "map"});
+    } else {
+      read_fusion(*f, base, scene.gyratory ? &*scene.gyratory : nullptr, fu);
+      if (enabled) scene.fusion = std::move(fu);
+    }
   }
   // [[fill]] last: it avoids every sphere placed before it. Placement is skipped once anything is wrong.
   {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "pavedem/fusion/fusion.hpp"
 #include "pavedem/scenario/gyratory.hpp"
 #include "pavedem/world/world.hpp"
 
@@ -34,6 +35,8 @@ struct Scene {
   World world;
   /// The gyratory compactor of a scene with [mix] and [gyratory] (issue 6): the run loop calls its hook.
   std::optional<GyratoryCompactor> gyratory;
+  /// Sensor fusion of a gyratory scene with [fusion] (issue 8), or one run with --sensor-stream.
+  std::optional<fusion::SensorFusion> fusion;
   std::size_t steps() const;
 };
 

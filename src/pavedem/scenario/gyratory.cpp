@@ -162,8 +162,28 @@ void GyratoryCompactor::build(World& world, std::uint64_t seed) {
   wall_top = world.walls.size();
   world.walls.push_back(std::move(top));
 
-  q0_.assign(sensors.size(), Quat::Identity());
-  last_angle_.assign(sensors.size(), Vec3::Zero());
+  // Tracked particles: the nearest to each sensor now, in the loose placement (ties broken by id).
+  tracked_ids.clear();
+  tracked_sensor.clear();
+  if (s.track_near > 0) {
+    std::vector<bool> taken(P.size(), false);
+    for (std::int64_t id : sensor_ids) taken[static_cast<std::size_t>(id)] = true;
+    for (std::size_t k = 0; k < sensors.size(); ++k) {
+      const Vec3 c = P.x[static_cast<std::size_t>(sensor_ids[k])];
+      std::vector<std::pair<double, std::size_t>> near;
+      for (std::size_t p = first; p < P.size(); ++p)
+        if (!taken[p]) near.push_back({(P.x[p] - c).norm() - P.radius[p], p});
+      const std::size_t n = std::min<std::size_t>(near.size(), static_cast<std::size_t>(s.track_near));
+      std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(n), near.end());
+      for (std::size_t m = 0; m < n; ++m) {
+        taken[near[m].second] = true;
+        tracked_ids.push_back(static_cast<std::int64_t>(near[m].second));
+        tracked_sensor.push_back(k);
+      }
+    }
+  }
+  q0_.assign(sensors.size() + tracked_ids.size(), Quat::Identity());
+  last_angle_.assign(sensors.size() + tracked_ids.size(), Vec3::Zero());
   next_sample_.assign(sensors.size(), std::numeric_limits<double>::infinity());
 }
 
@@ -198,6 +218,10 @@ void GyratoryCompactor::start_loading(World& world) {
     q0_[k] = P.q[world.index_of_id(sensor_ids[k])];
     last_angle_[k].setZero();
     next_sample_[k] = world.time();
+  }
+  for (std::size_t k = 0; k < tracked_ids.size(); ++k) {
+    q0_[sensors.size() + k] = P.q[world.index_of_id(tracked_ids[k])];
+    last_angle_[sensors.size() + k].setZero();
   }
 }
 
@@ -298,18 +322,47 @@ std::vector<double> GyratoryCompactor::layer_packing(const World& w, int n, std:
   return vol;
 }
 
+Vec3 GyratoryCompactor::body_angles(const World& w, std::size_t b, std::int64_t id) const {
+  const std::uint32_t p = w.index_of_id(id);
+  // Orientation relative to the one at the start of recording, in the body's frame then:
+  // q_rel = q0^-1 q = Rz(yaw) Ry(pitch) Rx(roll); each angle unwrapped against the previous sample.
+  const Eigen::Matrix3d Rm = (q0_[b].conjugate() * w.particles.q[p]).normalized().toRotationMatrix();
+  const double roll = std::atan2(Rm(2, 1), Rm(2, 2));
+  const double pitch = std::asin(std::clamp(-Rm(2, 0), -1.0, 1.0));
+  const double yaw = std::atan2(Rm(1, 0), Rm(0, 0));
+  return {wrap_near(roll, last_angle_[b].x()), wrap_near(pitch, last_angle_[b].y()), wrap_near(yaw, last_angle_[b].z())};
+}
+
+Vec3 GyratoryCompactor::read_tracked(const World& w, std::size_t k) {
+  const std::size_t b = sensors.size() + k;
+  last_angle_[b] = body_angles(w, b, tracked_ids[k]);
+  return last_angle_[b] * (180.0 / kPi);
+}
+
+void GyratoryCompactor::sensor_rotation(const World& w, std::size_t k, Vec3& angle_deg, Vec3& omega_deg_s) const {
+  const std::uint32_t p = w.index_of_id(sensor_ids[k]);
+  angle_deg = body_angles(w, k, sensor_ids[k]) * (180.0 / kPi);
+  omega_deg_s = (w.particles.q[p].conjugate() * w.particles.omega[p]) * (180.0 / kPi) / settings.speed_up;
+}
+
+void GyratoryCompactor::set_sensor_rotation(World& w, std::size_t k, const Vec3& angle_deg, const Vec3& omega_deg_s) {
+  const std::uint32_t p = w.index_of_id(sensor_ids[k]);
+  const Vec3 a = angle_deg * (kPi / 180.0);
+  const Quat rel = Quat(Eigen::AngleAxisd(a.z(), Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(a.y(), Vec3::UnitY())) *
+                   Quat(Eigen::AngleAxisd(a.x(), Vec3::UnitX()));
+  Particles& P = w.particles;
+  P.q[p] = (q0_[k] * rel).normalized();
+  P.omega[p] = P.q[p] * (omega_deg_s * (kPi / 180.0) * settings.speed_up);
+  // The next reading unwraps against the fused angles (the rotation matrix alone cannot tell turns apart).
+  last_angle_[k] = a;
+}
+
 SensorReading GyratoryCompactor::read_sensor(const World& w, std::size_t k) {
   const Particles& P = w.particles;
   const std::uint32_t p = w.index_of_id(sensor_ids[k]);
   const double s = settings.speed_up;
   SensorReading out;
-  // Orientation relative to the one at the start of recording, in the sensor's frame then:
-  // q_rel = q0^-1 q = Rz(yaw) Ry(pitch) Rx(roll); each angle unwrapped against the previous sample.
-  const Eigen::Matrix3d Rm = (q0_[k].conjugate() * P.q[p]).normalized().toRotationMatrix();
-  const double roll = std::atan2(Rm(2, 1), Rm(2, 2));
-  const double pitch = std::asin(std::clamp(-Rm(2, 0), -1.0, 1.0));
-  const double yaw = std::atan2(Rm(1, 0), Rm(0, 0));
-  const Vec3 a(wrap_near(roll, last_angle_[k].x()), wrap_near(pitch, last_angle_[k].y()), wrap_near(yaw, last_angle_[k].z()));
+  const Vec3 a = body_angles(w, k, sensor_ids[k]);
   last_angle_[k] = a;
   out.angle_deg = a * (180.0 / kPi);
   const Quat to_body = P.q[p].conjugate();
@@ -361,7 +414,8 @@ void GyratoryCompactor::restore(BinaryReader& in) {
   in.get_vector(q0_);
   in.get_vector(last_angle_);
   in.get_vector(next_sample_);
-  if (q0_.size() != sensors.size() || last_angle_.size() != sensors.size() || next_sample_.size() != sensors.size())
+  const std::size_t bodies = sensors.size() + tracked_ids.size();
+  if (q0_.size() != bodies || last_angle_.size() != bodies || next_sample_.size() != sensors.size())
     throw InputError("the checkpoint has another number of sensors than the scene");
 }
 

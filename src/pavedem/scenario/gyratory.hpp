@@ -63,6 +63,7 @@ struct GyratorySettings {
   int layers = 44;                  ///< layers of layers.csv
   std::vector<int> layers_at;       ///< gyrations at which layers.csv is written
   std::vector<int> vtk_at;          ///< gyrations at which VTK snapshots are written
+  int track_near = 0;               ///< per sensor, this many nearest particles also have their rotation recorded
   /// Simulated gyrations per second.
   double frequency() const { return rpm / 60.0 * speed_up; }
 };
@@ -89,6 +90,11 @@ class GyratoryCompactor {
   std::vector<std::size_t> group_count;  ///< particles per group
   std::vector<std::int32_t> group_of_id; ///< per particle id; -1 for particles not made here
   std::vector<std::int64_t> sensor_ids;  ///< particle id of each sensor
+  /// Particles whose rotation is recorded like a sensor's (tracked.csv): the `track_near` nearest to each sensor
+  /// in the loose placement, which depends on the mix and the seed only (not on the materials), so that runs with
+  /// other contact parameters track the same particles.
+  std::vector<std::int64_t> tracked_ids;
+  std::vector<std::size_t> tracked_sensor;  ///< the sensor each tracked particle is near
   std::size_t wall_bottom = 0, wall_mould = 1, wall_top = 2;
   double loose_height = 0.0;             ///< m
   double coarse_volume = 0.0;            ///< solid volume of coarse spheres and sensors, m^3
@@ -130,6 +136,17 @@ class GyratoryCompactor {
   /// Simulated time of sensor k's next sample.
   double next_sample(std::size_t k) const { return next_sample_[k]; }
   SensorReading read_sensor(const World& w, std::size_t k);
+  /// Accumulated angles (deg) of tracked particle k, as read_sensor() gives them for a sensor; records them as the
+  /// reference for the next unwrapping.
+  Vec3 read_tracked(const World& w, std::size_t k);
+
+  // Fusion (issue 8): the rotation state of a sensor in the lab sensor's convention, and setting it.
+  /// Sensor k's accumulated angles (deg, unwrapped against its last reading, not recorded) and body-frame angular
+  /// velocity in lab time (deg/s): what read_sensor() would report now.
+  void sensor_rotation(const World& w, std::size_t k, Vec3& angle_deg, Vec3& omega_deg_s) const;
+  /// Turns sensor k so that its accumulated angles are `angle_deg` (R = Rz(yaw) Ry(pitch) Rx(roll) relative to its
+  /// orientation at the start of recording) and sets its body-frame angular velocity to `omega_deg_s` (lab time).
+  void set_sensor_rotation(World& w, std::size_t k, const Vec3& angle_deg, const Vec3& omega_deg_s);
 
   void save(BinaryWriter& out) const;
   void restore(BinaryReader& in);
@@ -137,7 +154,10 @@ class GyratoryCompactor {
  private:
   void start_loading(World& world);
   void start_gyrating(World& world);
-  std::vector<Quat> q0_;           // sensor orientations at the start of recording
+  /// Angles (rad) of body b (sensors 0..S-1, then the tracked particles) relative to its orientation at the start
+  /// of recording, each unwrapped against the last recorded one.
+  Vec3 body_angles(const World& w, std::size_t b, std::int64_t id) const;
+  std::vector<Quat> q0_;           // orientations at the start of recording: sensors, then tracked particles
   std::vector<Vec3> last_angle_;   // last reported angles (rad), for unwrapping
   std::vector<double> next_sample_;
 };

@@ -1,0 +1,293 @@
+#include "pavedem/fusion/fusion.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iterator>
+
+#include "pavedem/analysis/sensor_file.hpp"
+
+namespace pavedem::fusion {
+
+namespace {
+
+constexpr std::uint32_t kFusionTag = 0x4655534e;  // "FUSN"
+
+double interp(const std::vector<double>& t, const std::vector<double>& v, double x) {
+  if (t.size() == 1 || x <= t.front()) return v.front();
+  if (x >= t.back()) return v.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), x);
+  const std::size_t k = static_cast<std::size_t>(it - t.begin());
+  const double a = (x - t[k - 1]) / (t[k] - t[k - 1]);
+  return v[k - 1] + a * (v[k] - v[k - 1]);
+}
+
+class FileFeed : public MeasurementFeed {
+ public:
+  FileFeed(const std::string& path, double lowpass_hz) : path_(path) {
+    analysis::SensorFile f = analysis::read_sensor_file(path);
+    if (lowpass_hz > 0.0)
+      for (auto& [name, s] : f.sensors) analysis::lowpass_series(s, lowpass_hz);
+    for (auto& [name, s] : f.sensors) {
+      LabSeries& l = series[name];
+      l.t = std::move(s.t);
+      l.angle = std::move(s.angle);
+      l.has_omega = !s.omega[0].empty();
+      if (l.has_omega) l.omega = std::move(s.omega);
+    }
+    warnings_ = f.warnings.size();
+    for (std::size_t k = 0; k < f.warnings.size() && k < 5; ++k)
+      std::fprintf(stderr, "[pavedem] fusion: %s\n", f.warnings[k].c_str());
+    if (f.warnings.size() > 5) std::fprintf(stderr, "[pavedem] fusion: ... %zu warnings in all\n", f.warnings.size());
+    rows_ = f.rows_used;
+  }
+  void reach(double) override {}
+  bool exhausted() const override { return true; }
+  std::string describe() const override { return "lab file " + path_; }
+  void summary(nlohmann::json& j) const override {
+    j["source"] = "file";
+    j["lab_file"] = path_;
+    j["rows_used"] = rows_;
+    j["rows_skipped"] = warnings_;
+  }
+
+ private:
+  std::string path_;
+  std::size_t warnings_ = 0, rows_ = 0;
+};
+
+}  // namespace
+
+Vec3 LabSeries::angle_at(double x) const {
+  return {interp(t, angle[0], x), interp(t, angle[1], x), interp(t, angle[2], x)};
+}
+
+Vec3 LabSeries::omega_at(double x) const {
+  return {interp(t, omega[0], x), interp(t, omega[1], x), interp(t, omega[2], x)};
+}
+
+std::unique_ptr<MeasurementFeed> open_lab_file(const std::string& path, double lowpass_hz) {
+  return std::make_unique<FileFeed>(path, lowpass_hz);
+}
+
+Mat6 estimate_measurement_noise(const LabSeries& s, double fc) {
+  analysis::SensorSeries a;
+  a.t = s.t;
+  a.angle = s.angle;
+  if (s.has_omega) a.omega = s.omega;
+  const analysis::NoiseEstimate n = analysis::estimate_noise(a, fc);
+  Mat6 R = Mat6::Zero();
+  for (int k = 0; k < 3; ++k) {
+    R(k, k) = n.var_angle[k];
+    R(k + 3, k + 3) = n.var_omega[k];
+    R(k, k + 3) = R(k + 3, k) = n.cov[k];
+  }
+  return R;
+}
+
+void SensorFusion::open(const GyratoryCompactor& g) {
+  const FusionSettings& s = settings;
+  if (s.stream.empty() && s.lab_file.empty())
+    throw InputError("[fusion] needs a lab_file, or a live stream given with --sensor-stream");
+  if (!s.stream.empty()) feed_ = open_stream(s.stream, s.lowpass_hz, s.stream_timeout);
+  else feed_ = open_lab_file(s.lab_file, s.lowpass_hz);
+  for (const auto& [model, lab] : s.map) {
+    const bool known = std::any_of(g.sensors.begin(), g.sensors.end(), [&](const SensorSpec& k) { return k.name == model; });
+    if (!known) throw InputError(fmt::format("[fusion] map: the scene has no sensor \"{}\"", model));
+  }
+  sensors_.clear(), lab_name_.clear(), model_name_.clear(), kf_.clear();
+  const double T = 1.0 / s.rate;
+  Mat6 Q = Mat6::Zero(), R = Mat6::Zero();
+  for (int k = 0; k < 3; ++k) {
+    Q(k, k) = s.q_angle, Q(k + 3, k + 3) = s.q_omega;
+    R(k, k) = s.r_angle, R(k + 3, k + 3) = s.r_omega, R(k, k + 3) = R(k + 3, k) = s.r_cov;
+  }
+  for (std::size_t k = 0; k < g.sensors.size(); ++k) {
+    const std::string& name = g.sensors[k].name;
+    const auto m = s.map.find(name);
+    std::string lab = m != s.map.end() ? m->second : name;
+    if (s.stream.empty() && !feed_->series.count(lab)) {
+      // A file of one unnamed sensor goes with a model of one sensor.
+      if (m == s.map.end() && g.sensors.size() == 1 && feed_->series.size() == 1) {
+        lab = feed_->series.begin()->first;
+      } else {
+        std::string have;
+        for (const auto& [n, _] : feed_->series) have += (have.empty() ? "" : ", ") + n;
+        throw InputError(fmt::format("{}: no record of sensor \"{}\" for the scene's sensor \"{}\" (the file has: {}); "
+                                     "pair them in [fusion.map]", feed_->describe(), lab, name, have));
+      }
+    }
+    Mat6 Rk = R;
+    if (s.estimate_r) {
+      if (!s.stream.empty())
+        throw InputError("[fusion] estimate_r: R can be estimated from a lab file only, not from a live stream; give "
+                         "r_angle, r_omega (and r_cov)");
+      const double fc = s.lowpass_hz > 0.0 ? s.lowpass_hz : s.rate / 4.0;
+      Rk = estimate_measurement_noise(feed_->series.at(lab), fc);
+      for (int a = 0; a < 6; ++a) Rk(a, a) = std::max(Rk(a, a), 1e-12);  // a noiseless file still needs R > 0
+    }
+    sensors_.push_back(k);
+    lab_name_.push_back(lab);
+    model_name_.push_back(name);
+    kf_.emplace_back(T, Q, Rk);
+  }
+  feed_->wanted = lab_name_;
+  next_update_ = std::max(0.0, s.start);
+  active_ = !sensors_.empty();
+}
+
+void SensorFusion::stop(const std::string& why) {
+  active_ = false;
+  stopped_why_ = why;
+  std::fprintf(stderr, "\n[pavedem] fusion stops: %s%s\n", why.c_str(),
+               settings.stop_at_stream_end ? "; the run ends ([fusion] on_stream_end = \"stop\")" : "; the run goes on unfused");
+  if (settings.stop_at_stream_end) stop_requested_ = true;
+}
+
+void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::string& csv) {
+  const FusionSettings& s = settings;
+  const double T = 1.0 / s.rate;
+  while (next_update_ <= lab + 1e-12) next_update_ += T;
+  if (lab > s.end) {
+    active_ = false;
+    stopped_why_ = fmt::format("[fusion] end = {:g} s of lab time reached", s.end);
+    return;
+  }
+  const double tau = lab + s.time_offset;  // on the measurement's clock
+  feed_->reach(tau + 0.5 * T);
+  const double deg = kPi / 180.0;
+  std::vector<Vec3> where;
+  std::vector<Vec6> correction;
+  std::size_t ended = 0;
+  for (std::size_t f = 0; f < sensors_.size(); ++f) {
+    const std::size_t k = sensors_[f];
+    auto it = feed_->series.find(lab_name_[f]);
+    if (it == feed_->series.end() && g.sensors.size() == 1 && feed_->series.size() == 1) it = feed_->series.begin();
+    if (it == feed_->series.end() || it->second.t.empty() || tau < it->second.t.front()) {
+      if (feed_->exhausted()) ++ended;
+      ++skipped_;
+      continue;
+    }
+    const LabSeries& m = it->second;
+    if (tau > m.t.back() + 1e-12) {
+      if (feed_->exhausted()) ++ended;
+      ++skipped_;
+      continue;
+    }
+    Vec6 z;
+    z.head<3>() = m.angle_at(tau);
+    if (m.has_omega) z.tail<3>() = m.omega_at(tau);
+    if (!m.has_omega || !z.tail<3>().allFinite()) {  // no rates (or a missing cell): from the angles
+      const double lo = std::max(m.t.front(), tau - 0.5 * T), hi = std::min(m.t.back(), tau + 0.5 * T);
+      z.tail<3>() = hi > lo ? Vec3((m.angle_at(hi) - m.angle_at(lo)) / (hi - lo)) : Vec3::Zero();
+    }
+    if (!z.allFinite()) {  // a measurement with missing angles is not used
+      ++skipped_;
+      continue;
+    }
+    Vec3 a, om;
+    g.sensor_rotation(w, k, a, om);
+    Vec6 model;
+    model << a, om;
+    RotationKalman& kf = kf_[f];
+    kf.predict_from(model);
+    const Vec6 fused = kf.update(z);
+    Vec6 d = fused - model;
+    if (!s.correct_omega) d.tail<3>().setZero();
+    g.set_sensor_rotation(w, k, fused.head<3>(), s.correct_omega ? Vec3(fused.tail<3>()) : om);
+    max_correction_deg_ = std::max(max_correction_deg_, d.head<3>().cwiseAbs().maxCoeff());
+    const char* axis[3] = {"x", "y", "z"};
+    for (int c = 0; c < 3; ++c)
+      fmt::format_to(std::back_inserter(csv), "{:.9g},{},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g}\n", lab,
+                     model_name_[f], axis[c], model[c], z[c], fused[c], kf.gain()(c, c), kf.innovation()[c],
+                     model[c + 3], z[c + 3], s.correct_omega ? fused[c + 3] : model[c + 3]);
+    where.push_back(w.particles.x[w.index_of_id(g.sensor_ids[k])]);
+    correction.push_back(d);
+  }
+  if (ended == sensors_.size() && !sensors_.empty()) {
+    stop(fmt::format("{} has no measurement after {:.6g} s", feed_->describe(), tau));
+    return;
+  }
+  ++updates_;
+  if (s.correct != FusionSettings::Correct::All || where.empty()) return;
+  // The Shepard spread: every other particle takes the inverse-distance weighted corrections of the sensors.
+  Particles& P = w.particles;
+  std::vector<std::uint8_t> is_sensor(P.size(), 0);
+  for (std::int64_t id : g.sensor_ids) is_sensor[w.index_of_id(id)] = 1;
+  const double to_sim = deg * g.settings.speed_up;
+  const auto n = static_cast<std::ptrdiff_t>(P.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t pi = 0; pi < n; ++pi) {
+    const auto p = static_cast<std::size_t>(pi);
+    if (is_sensor[p]) continue;
+    const std::vector<double> wt = shepard_weights(where, P.x[p], s.shepard_power, s.cutoff);
+    Vec6 d = Vec6::Zero();
+    for (std::size_t k = 0; k < wt.size(); ++k) d += wt[k] * correction[k];
+    if (d.isZero(0.0)) continue;
+    // The angle corrections turn the particle about its own axes (first order in the correction); the rate
+    // corrections add to its body angular velocity.
+    P.q[p] = (P.q[p] * small_rotation(d.head<3>() * deg)).normalized();
+    if (s.correct_omega) P.omega[p] += P.q[p] * (d.tail<3>() * to_sim);
+  }
+}
+
+std::string SensorFusion::status() const {
+  std::string out = fmt::format("fusion {}", active_ ? fmt::format("{} updates", updates_) : "off");
+  if (feed_) {
+    const std::string f = feed_->status();
+    if (!f.empty()) out += ", " + f;
+  }
+  return out;
+}
+
+nlohmann::json SensorFusion::summary() const {
+  nlohmann::json j;
+  j["updates"] = updates_;
+  j["sensor_updates_skipped"] = skipped_;
+  j["rate_hz"] = settings.rate;
+  j["time_offset_s"] = settings.time_offset;
+  j["sensors"] = model_name_;
+  j["lab_sensors"] = lab_name_;
+  j["max_angle_correction_deg"] = max_correction_deg_;
+  j["stopped"] = stopped_why_;
+  if (feed_) feed_->summary(j);
+  return j;
+}
+
+void SensorFusion::save(BinaryWriter& out) const {
+  out.put(kFusionTag);
+  out.put(next_update_);
+  out.put<std::uint8_t>(active_ ? 1 : 0);
+  out.put(updates_);
+  out.put(skipped_);
+  out.put(max_correction_deg_);
+  out.put_string(stopped_why_);
+  out.put<std::uint64_t>(kf_.size());
+  for (const RotationKalman& kf : kf_) {
+    for (int a = 0; a < 6; ++a) out.put(kf.state()[a]);
+    for (int a = 0; a < 36; ++a) out.put(kf.covariance().data()[a]);
+  }
+}
+
+void SensorFusion::restore(BinaryReader& in) {
+  if (in.get<std::uint32_t>() != kFusionTag) throw InputError("the checkpoint holds no fusion state");
+  in.get(next_update_);
+  active_ = in.get<std::uint8_t>() != 0;
+  in.get(updates_);
+  in.get(skipped_);
+  in.get(max_correction_deg_);
+  stopped_why_ = in.get_string();
+  if (in.get<std::uint64_t>() != kf_.size()) throw InputError("the checkpoint has another number of fused sensors");
+  for (RotationKalman& kf : kf_) {
+    Vec6 x;
+    Mat6 P;
+    for (int a = 0; a < 6; ++a) in.get(x[a]);
+    for (int a = 0; a < 36; ++a) in.get(P.data()[a]);
+    kf.set_state(x);
+    kf.set_covariance(P);
+  }
+}
+
+}  // namespace pavedem::fusion

@@ -1,0 +1,375 @@
+#!/usr/bin/env python3
+"""Sensor fusion through the pavedem command (issue 8): a twin experiment at small size (a "truth" run with rolling
+resistance writes its sensor rotations, noise is added by `pavedem make-lab-file`, a model without rolling resistance
+runs without and with fusion of that file), fusion.csv and tracked.csv, the same fusion from a live stream (standard
+input, a named pipe, TCP on 127.0.0.1) with malformed and out-of-order rows, a stream that closes early, bad
+[fusion] input, and a fused run stopped and resumed.
+
+Run by CTest with Debian's /usr/bin/python3. Environment: PAVEDEM = the built binary. Ends with "N passed, M failed".
+"""
+import csv
+import filecmp
+import json
+import math
+import os
+import signal
+import socket
+import subprocess
+import tempfile
+import threading
+import time
+
+from harness import run_tests  # tests/py/harness.py: the shared runner
+
+PAVEDEM = os.environ.get("PAVEDEM", "")
+TMP = tempfile.mkdtemp(prefix="pavedem_fusion_")
+
+# A small coarse-only specimen (about 120 stones and a 10 mm sensor) in a 40 mm mould, gyrated 8 times at 16 x lab
+# speed. ROLLING is replaced: the truth has rolling resistance between stones, the model none.
+SCENE = """
+[simulation]
+seed = 4
+local_damping = 0.1
+[output]
+every = 0.05
+particles = false
+progress = false
+[[material]]
+name = "stone"
+density = 2650
+youngs_modulus = 2e8
+poisson_ratio = 0.25
+[[material]]
+name = "steel"
+density = 7850
+youngs_modulus = 2e11
+poisson_ratio = 0.3
+[[interaction]]
+materials = ["stone", "stone"]
+model = "hertz_mindlin"
+restitution = 0.3
+friction = 0.5
+ROLLING
+[[interaction]]
+materials = ["stone", "steel"]
+model = "hertz_mindlin"
+restitution = 0.3
+friction = 0.3
+[mix]
+material = "stone"
+sieves_mm = [12.5, 9.5, 6.3, 4.75, 2.36]
+passing_percent = [100, 80, 40, 15, 5]
+binder_percent = 5.0
+mass = 0.08
+fines = "omit"
+fines_cutoff_mm = 4.75
+[gyratory]
+material = "steel"
+diameter = 0.04
+speed_up = 16
+gyrations = 8
+settle_min = 0.02
+settle_max = 0.15
+pressure_ramp = 0.02
+layers = 8
+vtk_at = []
+track_near = 6
+[[sensor]]
+name = "s"
+diameter = 0.01
+material = "stone"
+depth = 0.5
+rate = 50
+"""
+TRUTH = SCENE.replace("ROLLING", 'rolling_friction = 0.3\nrolling_model = "epsd"')
+MODEL = SCENE.replace("ROLLING", "")
+FUSION = """
+[fusion]
+lab_file = "lab.csv"
+rate = 16
+q_angle = 1.0
+q_omega = 100.0
+r_angle = 0.04
+r_omega = 4.0
+"""
+
+
+def write(name, text):
+    path = os.path.join(TMP, name)
+    with open(path, "w") as f:
+        f.write(text)
+    return path
+
+
+def run(*args, threads="1", **kw):
+    env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_WAIT_POLICY="passive")
+    return subprocess.run([PAVEDEM, *args], capture_output=True, text=True, env=env, timeout=600, **kw)
+
+
+def once(name, scene_text, *extra):
+    """Runs a scene into TMP/name once (later calls reuse it)."""
+    out = os.path.join(TMP, name)
+    if not os.path.exists(os.path.join(out, "summary.json")):
+        r = run("run", write(name + ".toml", scene_text), "--out", out, "--threads", "1", *extra)
+        assert r.returncode == 0, r.stderr
+    return out
+
+
+def truth():
+    return once("truth", TRUTH)
+
+
+def lab_file():
+    path = os.path.join(TMP, "lab.csv")
+    if not os.path.exists(path):
+        r = run("make-lab-file", truth(), "--out", path, "--angle-noise", "0.2", "--omega-noise", "2", "--seed", "3")
+        assert r.returncode == 0, r.stderr
+    return path
+
+
+def original():
+    return once("original", MODEL)
+
+
+def fused():
+    lab_file()
+    out = once("fused", MODEL + FUSION)
+    return out
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(row for row in f if not row.startswith("#")))
+
+
+def angles(path, key="sensor", name="s"):
+    """time -> (x, y, z) of one sensor (or tracked particle) of a sensors.csv / tracked.csv."""
+    out = {}
+    for r in rows(path):
+        if r[key] == name:
+            out[round(float(r["time"]), 6)] = tuple(float(r[f"angle_{a}_deg"]) for a in "xyz")
+    return out
+
+
+def rms(a, b):
+    common = sorted(set(a) & set(b))
+    assert len(common) > 50, len(common)
+    return math.sqrt(sum(sum((a[t][k] - b[t][k]) ** 2 for k in range(3)) for t in common) / len(common))
+
+
+def test_make_lab_file_adds_the_stated_noise():
+    t = angles(os.path.join(truth(), "sensors.csv"))
+    lab = rows(lab_file())
+    assert list(lab[0].keys()) == ["time", "sensor", "angle_x_deg", "angle_y_deg", "angle_z_deg", "omega_x", "omega_y",
+                                   "omega_z"], lab[0].keys()
+    d = [float(r["angle_x_deg"]) - t[round(float(r["time"]), 6)][0] for r in lab]
+    sd = math.sqrt(sum(x * x for x in d) / len(d))
+    assert 0.17 < sd < 0.23, sd  # 0.2 deg asked, ~500 samples
+    again = os.path.join(TMP, "lab_again.csv")
+    assert run("make-lab-file", truth(), "--out", again, "--angle-noise", "0.2", "--omega-noise", "2", "--seed",
+               "3").returncode == 0
+    assert filecmp.cmp(lab_file(), again, shallow=False), "the same seed gives the same file"
+
+
+def test_twin_experiment_fusion_halves_the_sensor_error():
+    tr = angles(os.path.join(truth(), "sensors.csv"))
+    orig = angles(os.path.join(original(), "sensors.csv"))
+    fu = angles(os.path.join(fused(), "sensors.csv"))
+    e_orig, e_fused = rms(orig, tr), rms(fu, tr)
+    print(f"    sensor angle RMS error against the truth: original {e_orig:.3f} deg, fused {e_fused:.3f} deg")
+    assert e_orig > 1.0, f"the twin is too close to the truth to show anything ({e_orig} deg)"
+    assert e_fused <= 0.5 * e_orig, (e_orig, e_fused)
+
+
+def test_twin_experiment_particles_near_the_sensor_move_toward_the_truth():
+    # The Shepard effect: the tracked particles (the 6 nearest to the sensor) of the fused model are nearer the
+    # truth's same particles than the unfused model's are.
+    t_rows = rows(os.path.join(truth(), "tracked.csv"))
+    ids = sorted({r["particle"] for r in t_rows})
+    assert len(ids) == 6, ids
+    better = 0
+    total_o = total_f = 0.0
+    for pid in ids:
+        tr = angles(os.path.join(truth(), "tracked.csv"), "particle", pid)
+        eo = rms(angles(os.path.join(original(), "tracked.csv"), "particle", pid), tr)
+        ef = rms(angles(os.path.join(fused(), "tracked.csv"), "particle", pid), tr)
+        better += ef < eo
+        total_o += eo
+        total_f += ef
+    print(f"    tracked particles, mean RMS error: original {total_o / 6:.2f} deg, fused {total_f / 6:.2f} deg; "
+          f"{better} of 6 nearer the truth")
+    assert total_f < 0.8 * total_o and better >= 4, (total_o, total_f, better)
+
+
+def test_fusion_csv_and_summary():
+    out = fused()
+    f = rows(os.path.join(out, "fusion.csv"))
+    assert list(f[0].keys()) == ["time", "sensor", "axis", "predicted_deg", "measured_deg", "fused_deg", "gain",
+                                 "innovation_deg", "predicted_omega_deg_s", "measured_omega_deg_s",
+                                 "fused_omega_deg_s"], f[0].keys()
+    assert {r["axis"] for r in f} == {"x", "y", "z"} and {r["sensor"] for r in f} == {"s"}
+    times = sorted({float(r["time"]) for r in f})
+    steps = [b - a for a, b in zip(times, times[1:])]
+    assert all(abs(s - 1 / 16) < 2e-3 for s in steps), "16 Hz of lab time"
+    nearer = 0
+    for r in f:
+        p, m, x, k = (float(r[c]) for c in ("predicted_deg", "measured_deg", "fused_deg", "gain"))
+        assert 0 < k < 1, r
+        assert abs(float(r["innovation_deg"]) - (m - p)) < 1e-6 * max(1.0, abs(m)), r
+        nearer += abs(x - m) <= abs(p - m) + 1e-9
+    # The fused angle is nearer the measurement than the prediction was (K also couples angle and rate, so not on
+    # every row).
+    assert nearer >= 0.9 * len(f), (nearer, len(f))
+    s = json.load(open(os.path.join(out, "summary.json")))["fusion"]
+    assert s["updates"] >= 16 * 2 * 8 - 5 and s["source"] == "file" and s["sensors"] == ["s"], s
+    assert s["rows_used"] > 0 and s["rows_skipped"] == 0 and s["stopped"] == "", s
+
+
+def test_analysis_compares_original_fused_and_measured():
+    out = fused()
+    r = run("analyze", out, "--baseline", original(), "--no-plots")
+    assert r.returncode == 0, r.stderr
+    a = json.load(open(os.path.join(out, "analysis.json")))["fusion"]
+    e = a["sensors"]["s"]
+    for k in ("measured", "fused", "original"):
+        assert "transition_cycle" in e[k] and e[k]["cycles_analysed"] >= 6, (k, e[k])
+    assert e["rms_angle_error_deg"]["fused"] < 0.5 * e["rms_angle_error_deg"]["original"], e
+    # The transition cycle moves toward the measured one (or stays as near).
+    assert abs(e["transition_cycle_error"]["fused"]) <= abs(e["transition_cycle_error"]["original"]), e
+    print(f"    N: measured {e['measured']['transition_cycle']}, fused {e['fused']['transition_cycle']}, original "
+          f"{e['original']['transition_cycle']}; stabilised RR measured "
+          f"{e['measured']['stabilised_relative_rotation_deg']:.2f}, fused "
+          f"{e['fused']['stabilised_relative_rotation_deg']:.2f}, original "
+          f"{e['original']['stabilised_relative_rotation_deg']:.2f} deg")
+    c = rows(os.path.join(out, "fusion_comparison.csv"))
+    assert list(c[0].keys()) == ["sensor", "gyration", "rr_measured_deg", "rr_fused_deg", "rr_original_deg",
+                                 "percent_rr_measured", "percent_rr_fused", "percent_rr_original"]
+    assert len(c) >= 6 and all(x["rr_original_deg"] != "" for x in c[1:6])
+
+
+def stream_rows(extra_bad=False):
+    """The lab file's lines, with a malformed and an out-of-order row put in when asked."""
+    lines = open(lab_file()).read().splitlines()
+    if extra_bad:
+        lines.insert(10, "0.1,s,abc,0,0,0,0,0")  # not a number
+        lines.insert(20, lines[12])              # a repeated (out-of-order) row
+        lines.insert(30, "garbage")
+    return "\n".join(lines) + "\n"
+
+
+def test_live_stream_on_standard_input_equals_the_file_and_skips_bad_rows():
+    out = os.path.join(TMP, "stdin")
+    scene = write("stream.toml", MODEL + FUSION.replace('lab_file = "lab.csv"\n', ""))
+    r = run("run", scene, "--out", out, "--threads", "1", "--sensor-stream", "-", input=stream_rows(True))
+    assert r.returncode == 0, r.stderr
+    assert "out of order" in r.stderr and "not a number" in r.stderr, r.stderr
+    s = json.load(open(os.path.join(out, "summary.json")))["fusion"]
+    assert s["source"] == "stream" and s["rows_out_of_order"] == 1 and s["rows_malformed"] == 2, s
+    # The same rows, so the same fusion as from the file.
+    assert filecmp.cmp(os.path.join(fused(), "fusion.csv"), os.path.join(out, "fusion.csv"), shallow=False)
+    assert filecmp.cmp(os.path.join(fused(), "sensors.csv"), os.path.join(out, "sensors.csv"), shallow=False)
+
+
+def test_live_stream_from_a_named_pipe_that_closes_early_can_end_the_run():
+    fifo = os.path.join(TMP, "pipe")
+    os.mkfifo(fifo)
+    scene = write("stop.toml", MODEL + FUSION.replace('lab_file = "lab.csv"\n', 'on_stream_end = "stop"\n'))
+    out = os.path.join(TMP, "fifo")
+    lines = stream_rows().splitlines()
+    half = lines[: len(lines) // 2]  # about 4 of the 8 gyrations
+
+    def writer():
+        with open(fifo, "w") as f:
+            for k, line in enumerate(half):
+                f.write(line + "\n")
+                if k % 100 == 0:
+                    f.flush()
+                    time.sleep(0.05)
+
+    th = threading.Thread(target=writer)
+    th.start()
+    r = run("run", scene, "--out", out, "--threads", "1", "--sensor-stream", fifo)
+    th.join()
+    assert r.returncode == 0, r.stderr
+    assert "fusion stops" in r.stderr and "the run ends" in r.stderr, r.stderr
+    g = rows(os.path.join(out, "gyrations.csv"))
+    assert 2 <= int(g[-1]["gyration"]) < 8, g[-1]
+    s = json.load(open(os.path.join(out, "summary.json")))["fusion"]
+    assert "no measurement after" in s["stopped"] and s["stream"].startswith("named pipe"), s
+
+
+def test_live_stream_over_tcp_on_the_loopback():
+    with socket.socket() as probe:  # a free port
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    scene = write("tcp.toml", MODEL + FUSION.replace('lab_file = "lab.csv"\n', ""))
+    out = os.path.join(TMP, "tcp")
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.Popen([PAVEDEM, "run", scene, "--out", out, "--threads", "1", "--sensor-stream", f"tcp:{port}"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    t0 = time.time()
+    while True:
+        try:
+            c = socket.create_connection(("127.0.0.1", port), timeout=5)
+            break
+        except OSError:
+            assert time.time() - t0 < 30 and p.poll() is None, "pavedem did not listen"
+            time.sleep(0.1)
+    data = stream_rows().encode()
+    for k in range(0, len(data), 4096):  # in chunks that split lines
+        c.sendall(data[k:k + 4096])
+    c.close()
+    _, err = p.communicate(timeout=600)
+    assert p.returncode == 0, err
+    assert filecmp.cmp(os.path.join(fused(), "fusion.csv"), os.path.join(out, "fusion.csv"), shallow=False)
+    s = json.load(open(os.path.join(out, "summary.json")))["fusion"]
+    assert s["stream"] == f"tcp 127.0.0.1:{port}", s
+
+
+def test_bad_fusion_input_names_the_key():
+    lab_file()
+    cases = [
+        (FUSION.replace('lab_file = "lab.csv"', 'lab_file = "nope.csv"'), "fusion.lab_file", "nope.csv"),
+        (FUSION + "rate = -1\n", "fusion.rate", "> 0"),
+        (FUSION + "correct = \"some\"\n", "fusion.correct", "all"),
+        (FUSION + "r_cov = 5\n", "fusion.r_cov", "positive definite"),
+        (FUSION + "[fusion.map]\nnobody = \"s\"\n", "fusion.map.nobody", "no sensor"),
+        (FUSION + "shepard_pow = 2\n", "shepard_pow", "shepard_power"),
+    ]
+    for k, (text, key, words) in enumerate(cases):
+        r = run("check", write(f"bad{k}.toml", MODEL + text))
+        assert r.returncode == 2, (key, r.stdout, r.stderr)
+        assert key in r.stderr and words in r.stderr, (key, r.stderr)
+    # A lab file without the model's sensor: said before the run starts.
+    other = write("other.csv", "time,sensor,angle_x_deg,angle_y_deg,angle_z_deg\n0,a,0,0,0\n1,a,0,0,0\n"
+                  "0,b,0,0,0\n1,b,0,0,0\n")
+    r = run("run", write("nosensor.toml", MODEL + FUSION.replace("lab.csv", "other.csv")), "--out",
+            os.path.join(TMP, "nosensor"))
+    assert r.returncode == 2 and 'no record of sensor "s"' in r.stderr and "a, b" in r.stderr, r.stderr
+    assert os.path.exists(other)
+
+
+def test_stopped_and_resumed_fused_run_equals_one_left_alone():
+    ref = fused()
+    out = os.path.join(TMP, "int")
+    scene = write("int.toml", MODEL + FUSION)
+    env = dict(os.environ, OMP_NUM_THREADS="2", OMP_WAIT_POLICY="passive")
+    p = subprocess.Popen([PAVEDEM, "run", scene, "--out", out, "--threads", "2"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=env)
+    path = os.path.join(out, "gyrations.csv")
+    t0 = time.time()
+    while time.time() - t0 < 120:
+        if os.path.exists(path) and len(open(path).read().splitlines()) >= 4:
+            break
+        time.sleep(0.05)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=600)
+    assert p.returncode == 4, (p.returncode, err)
+    r = run("resume", out, "--threads", "1")
+    assert r.returncode == 0, r.stderr
+    for f in ["fusion.csv", "sensors.csv", "tracked.csv", "gyrations.csv"]:
+        assert filecmp.cmp(os.path.join(ref, f), os.path.join(out, f), shallow=False), f"{f} differs"
+
+
+if __name__ == "__main__":
+    raise SystemExit(run_tests(globals(), TMP, PAVEDEM))
