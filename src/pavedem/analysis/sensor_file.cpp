@@ -1,15 +1,19 @@
 #include "pavedem/analysis/sensor_file.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <optional>
+#include <sstream>
 
 #include "pavedem/analysis/rotation.hpp"
 #include "pavedem/core/types.hpp"
+#include "pavedem/io/section.hpp"
 
 namespace pavedem::analysis {
 
@@ -46,6 +50,26 @@ std::optional<double> number(const std::string& s) {
 }
 
 constexpr std::size_t kMaxWarnings = 50;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const char* const kAxes[3] = {"x", "y", "z"};
+
+/// The column indices of `names` when all of them are in the header, else all -1 (a partial group is ignored).
+template <std::size_t N>
+std::array<int, N> group(const std::vector<std::string>& header, const std::array<const char*, N>& names) {
+  std::array<int, N> c{};
+  for (std::size_t k = 0; k < N; ++k) {
+    const auto it = std::find(header.begin(), header.end(), names[k]);
+    if (it == header.end()) {
+      c.fill(-1);
+      return c;
+    }
+    c[k] = static_cast<int>(it - header.begin());
+  }
+  return c;
+}
+
+/// `a` shifted by a multiple of 360 degrees to lie within 180 degrees of `previous`.
+double unwrap_against(double a, double previous) { return a + 360.0 * std::round((previous - a) / 360.0); }
 
 }  // namespace
 
@@ -59,114 +83,254 @@ std::array<double, 3> quaternion_to_angles_deg(double w, double x, double y, dou
   return {roll * k, pitch * k, yaw * k};
 }
 
-SensorFile read_sensor_file(const std::string& path) {
+// ---------------------------------------------------------------------------------------------------------------
+// Stress calibration (seed 001 eq. 1)
+
+StressCalibration StressCalibration::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the stress calibration file", path));
+  std::stringstream text;
+  text << in.rdbuf();
+  toml::table root;
+  try {
+    root = toml::parse(text.str(), path);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
+  }
+  io::Diagnostics diag(path);
+  io::Section top(&root, "", diag, 1);
+  StressCalibration cal;
+  cal.source = path;
+  const std::optional<double> area = top.number("area_m2", io::Range::positive());
+  cal.default_temperature_c = top.number("default_temperature_c", io::Range::positive());
+  if (std::optional<io::Section> ss = top.sub("sensors")) {
+    if (ss->table()->empty()) top.error("sensors", "no sensor: add a table [sensors.NAME] per sensor");
+    std::vector<std::string> names;
+    for (const auto& [k, node] : *ss->table()) names.emplace_back(k.str());
+    for (const std::string& name : names) {
+      std::optional<io::Section> s = ss->sub(name);
+      if (!s) continue;
+      SensorGauge g;
+      const std::optional<double> own = s->number("area_m2", io::Range::positive());
+      if (own) g.area_m2 = *own;
+      else if (area) g.area_m2 = *area;
+      else if (!s->has("area_m2") && !top.has("area_m2"))
+        s->error("area_m2", "missing, and no top-level area_m2 either: the strain-gauge area A (m^2) of eq. 1 "
+                            "(seed 001 does not give it)");
+      for (int a = 0; a < 3; ++a) {
+        std::optional<io::Section> ax = s->sub(kAxes[a]);
+        if (!ax) {
+          if (!s->has(kAxes[a])) s->error(kAxes[a], "missing; expected a table { a, b, c, u0 }");
+          continue;
+        }
+        GaugeAxis& c = g.axis[a];
+        c.a = ax->required_number("a");
+        c.b = ax->required_number("b");
+        c.c = ax->required_number("c");
+        c.u0 = ax->required_number("u0");
+        if (c.a == 0.0) ax->error("a", "must not be 0 (eq. 1 divides by a A)");
+        ax->finish();
+      }
+      s->finish();
+      cal.sensors[name] = g;
+    }
+  } else if (!top.has("sensors")) {
+    top.error("sensors", "missing: add a table [sensors.NAME] with x, y, z = { a, b, c, u0 } per sensor");
+  }
+  top.finish();
+  diag.throw_if_any();
+  return cal;
+}
+
+std::array<double, 3> StressCalibration::stress_kpa(const std::string& sensor, const std::array<double, 3>& volts,
+                                                    double temperature_c) const {
+  const auto it = sensors.find(sensor);
+  if (it == sensors.end()) {
+    std::vector<std::string> names;
+    for (const auto& [n, g] : sensors) names.push_back(n);
+    throw InputError(fmt::format("{}: no calibration for sensor '{}' (it has {})", source.empty() ? "calibration" : source,
+                                 sensor, fmt::join(names, ", ")));
+  }
+  std::array<double, 3> f{kNaN, kNaN, kNaN};
+  if (!(temperature_c > 0.0)) return f;
+  const double ln_t = std::log(temperature_c);
+  for (int a = 0; a < 3; ++a) {
+    const GaugeAxis& c = it->second.axis[a];
+    f[a] = (volts[a] - c.u0 - c.b * ln_t - c.c) / (c.a * it->second.area_m2);
+  }
+  return f;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Row parser
+
+SensorRowParser::SensorRowParser(const std::string& header, std::string source, const StressCalibration* cal)
+    : header_(split(trim(header))), source_(std::move(source)), cal_(cal) {
+  auto col = [&](const std::string& name) -> int {
+    const auto it = std::find(header_.begin(), header_.end(), name);
+    return it == header_.end() ? -1 : static_cast<int>(it - header_.begin());
+  };
+  c_time_ = col("time");
+  c_sensor_ = col("sensor");
+  c_temp_ = col("temperature_c");
+  c_angle_ = group<3>(header_, {"angle_x_deg", "angle_y_deg", "angle_z_deg"});
+  c_quat_ = group<4>(header_, {"qw", "qx", "qy", "qz"});
+  c_omega_ = group<3>(header_, {"omega_x", "omega_y", "omega_z"});
+  c_acc_ = group<3>(header_, {"acc_x", "acc_y", "acc_z"});
+  c_stress_ = group<3>(header_, {"stress_x_kpa", "stress_y_kpa", "stress_z_kpa"});
+  c_volt_ = group<3>(header_, {"u_x", "u_y", "u_z"});
+  have_angles_ = c_angle_[0] >= 0;
+  std::vector<std::string> missing;
+  if (c_time_ < 0) missing.push_back("time");
+  if (!have_angles_ && c_quat_[0] < 0)
+    for (const char* n : {"angle_x_deg", "angle_y_deg", "angle_z_deg"})
+      if (col(n) < 0) missing.push_back(n);
+  if (!missing.empty())
+    throw InputError(fmt::format("{}: missing column{} '{}' (the header has: {}); a sensor file needs time and "
+                                 "angle_x_deg, angle_y_deg, angle_z_deg (or qw, qx, qy, qz)",
+                                 source_, missing.size() > 1 ? "s" : "", fmt::join(missing, "', '"),
+                                 fmt::join(header_, ", ")));
+  if (stress_from_voltage()) {
+    if (!cal_)
+      throw InputError(fmt::format("{}: columns 'u_x', 'u_y', 'u_z' hold strain-gauge voltages, but no stress "
+                                   "calibration was given to turn them into stresses (seed 001 eq. 1: a TOML file "
+                                   "of a, b, c, U0 per sensor and axis and the gauge area A; docs/analysis.md)",
+                                   source_));
+    if (c_temp_ < 0 && !cal_->default_temperature_c)
+      throw InputError(fmt::format("{}: columns 'u_x', 'u_y', 'u_z' need a temperature for seed 001 eq. 1, but there "
+                                   "is no temperature_c column and the stress calibration {} has no "
+                                   "default_temperature_c",
+                                   source_, cal_->source));
+  }
+}
+
+std::string SensorRowParser::parse(const std::string& line, SensorRow& row, std::size_t line_no) {
+  notes_.clear();
+  const std::vector<std::string> cells = split(trim(line));
+  if (cells.size() != header_.size())
+    return fmt::format("{} cells where the header has {}", cells.size(), header_.size());
+  auto bad = [&](int c) { return fmt::format("column '{}': '{}' is not a number", header_[c], cells[c]); };
+  SensorRow r;
+  if (const auto x = number(cells[c_time_])) r.time = *x;
+  else return bad(c_time_);
+  if (have_angles_) {
+    for (int a = 0; a < 3; ++a) {
+      const auto x = number(cells[c_angle_[a]]);
+      if (!x) return bad(c_angle_[a]);
+      r.angle[a] = *x;
+    }
+  } else {
+    std::array<double, 4> q{};
+    for (int a = 0; a < 4; ++a) {
+      const auto x = number(cells[c_quat_[a]]);
+      if (!x) return bad(c_quat_[a]);
+      q[a] = *x;
+    }
+    if (!(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.0)) return "the quaternion is zero";
+    r.angle = quaternion_to_angles_deg(q[0], q[1], q[2], q[3]);
+  }
+  r.sensor = c_sensor_ >= 0 ? cells[c_sensor_] : std::string("1");
+  if (r.sensor.empty()) return "column 'sensor' is empty";
+  const auto prev = prev_.find(r.sensor);
+  if (prev != prev_.end()) {
+    const Previous& p = prev->second;
+    if (r.time <= p.time)
+      return fmt::format("column 'time': {} {} the previous time {} of sensor {}{}; out of order", cells[c_time_],
+                         r.time == p.time ? "repeats" : "is before", p.time, r.sensor,
+                         p.line_no > 0 ? fmt::format(" (row {})", p.line_no) : std::string());
+    for (int a = 0; a < 3; ++a) r.angle[a] = unwrap_against(r.angle[a], p.angle[a]);
+  }
+  // Optional columns: a cell that is not a number is kept as missing (NaN), with a note.
+  auto optional = [&](int c) {
+    const auto x = number(cells[c]);
+    if (!x) notes_.push_back(fmt::format("column '{}': '{}' is not a number; kept as missing", header_[c], cells[c]));
+    return x ? *x : kNaN;
+  };
+  auto optional3 = [&](const std::array<int, 3>& c, std::array<double, 3>& dst) {
+    for (int a = 0; a < 3; ++a) dst[a] = optional(c[a]);
+  };
+  if ((r.has_omega = has_omega())) optional3(c_omega_, r.omega);
+  if ((r.has_acc = has_acc())) optional3(c_acc_, r.acc);
+  if ((r.has_temperature = has_temperature())) r.temperature_c = optional(c_temp_);
+  if (c_stress_[0] >= 0) {
+    r.has_stress = true;
+    optional3(c_stress_, r.stress_kpa);
+  } else if (c_volt_[0] >= 0) {
+    r.has_stress = true;
+    std::array<double, 3> u{};
+    optional3(c_volt_, u);
+    r.stress_kpa = {kNaN, kNaN, kNaN};
+    if (!cal_->has(r.sensor)) {
+      if (uncalibrated_noted_.insert(r.sensor).second) {
+        std::vector<std::string> names;
+        for (const auto& [n, g] : cal_->sensors) names.push_back(n);
+        notes_.push_back(fmt::format("sensor '{}' is not in the stress calibration {} (it has {}); its stresses are "
+                                     "kept as missing",
+                                     r.sensor, cal_->source, fmt::join(names, ", ")));
+      }
+    } else {
+      const double temp = c_temp_ >= 0 ? r.temperature_c : *cal_->default_temperature_c;
+      if (std::isfinite(temp) && !(temp > 0.0))
+        notes_.push_back(fmt::format("temperature {} degC is not > 0: seed 001 eq. 1 needs ln T; stresses kept as "
+                                     "missing",
+                                     temp));
+      r.stress_kpa = cal_->stress_kpa(r.sensor, u, temp);
+    }
+  }
+  Previous& p = prev_[r.sensor];
+  p.time = r.time;
+  p.angle = r.angle;
+  p.line_no = line_no;
+  row = std::move(r);
+  return {};
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// File reader
+
+SensorFile read_sensor_file(const std::string& path, const StressCalibration* cal) {
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot open the sensor file", path));
   SensorFile out;
   std::string line;
   std::size_t row = 0;
-  std::vector<std::string> header;
+  std::optional<SensorRowParser> parser;
   while (std::getline(in, line)) {
     ++row;
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
-    header = split(t);
+    parser.emplace(t, fmt::format("{}:{}", path, row), cal);
     break;
   }
-  if (header.empty()) throw InputError(fmt::format("{}: the sensor file is empty (no header row)", path));
-  auto col = [&](const std::string& name) -> int {
-    const auto it = std::find(header.begin(), header.end(), name);
-    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
-  };
-  const int c_time = col("time"), c_sensor = col("sensor");
-  const std::array<int, 3> c_angle{col("angle_x_deg"), col("angle_y_deg"), col("angle_z_deg")};
-  const std::array<int, 4> c_quat{col("qw"), col("qx"), col("qy"), col("qz")};
-  const std::array<int, 3> c_omega{col("omega_x"), col("omega_y"), col("omega_z")};
-  const std::array<int, 3> c_acc{col("acc_x"), col("acc_y"), col("acc_z")};
-  const bool have_angles = std::all_of(c_angle.begin(), c_angle.end(), [](int c) { return c >= 0; });
-  const bool have_quat = std::all_of(c_quat.begin(), c_quat.end(), [](int c) { return c >= 0; });
-  const bool have_omega = std::all_of(c_omega.begin(), c_omega.end(), [](int c) { return c >= 0; });
-  const bool have_acc = std::all_of(c_acc.begin(), c_acc.end(), [](int c) { return c >= 0; });
-  {
-    std::vector<std::string> missing;
-    if (c_time < 0) missing.push_back("time");
-    if (!have_angles && !have_quat)
-      for (const char* n : {"angle_x_deg", "angle_y_deg", "angle_z_deg"})
-        if (col(n) < 0) missing.push_back(n);
-    if (!missing.empty())
-      throw InputError(fmt::format("{}:{}: missing column{} '{}' (the header has: {}); a sensor file needs time and "
-                                   "angle_x_deg, angle_y_deg, angle_z_deg (or qw, qx, qy, qz)",
-                                   path, row, missing.size() > 1 ? "s" : "", fmt::join(missing, "', '"),
-                                   fmt::join(header, ", ")));
-  }
-  out.from_quaternion = !have_angles;
+  if (!parser) throw InputError(fmt::format("{}: the sensor file is empty (no header row)", path));
+  out.from_quaternion = parser->from_quaternion();
+  out.stress_from_voltage = parser->stress_from_voltage();
   std::size_t suppressed = 0;
   auto warn = [&](std::string w) {
     if (out.warnings.size() < kMaxWarnings) out.warnings.push_back(std::move(w));
     else ++suppressed;
   };
-  std::map<std::string, std::size_t> last_row;
+  SensorRow r;
   while (std::getline(in, line)) {
     ++row;
     const std::string tl = trim(line);
     if (tl.empty() || tl[0] == '#') continue;
     ++out.rows_read;
-    const std::vector<std::string> cells = split(tl);
-    if (cells.size() != header.size()) {
-      warn(fmt::format("{}:{}: {} cells where the header has {}; row skipped", path, row, cells.size(),
-                       header.size()));
+    const std::string why = parser->parse(tl, r, row);
+    if (!why.empty()) {
+      warn(fmt::format("{}:{}: {}; row skipped", path, row, why));
       continue;
     }
-    auto required = [&](int c, double& v) {
-      if (const auto x = number(cells[c])) {
-        v = *x;
-        return true;
-      }
-      warn(fmt::format("{}:{}: column '{}': '{}' is not a number; row skipped", path, row, header[c], cells[c]));
-      return false;
-    };
-    double time = 0.0;
-    std::array<double, 3> ang{};
-    if (!required(c_time, time)) continue;
-    bool ok = true;
-    if (have_angles) {
-      for (int a = 0; a < 3 && ok; ++a) ok = required(c_angle[a], ang[a]);
-    } else {
-      std::array<double, 4> q{};
-      for (int a = 0; a < 4 && ok; ++a) ok = required(c_quat[a], q[a]);
-      if (ok && !(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.0)) {
-        warn(fmt::format("{}:{}: the quaternion is zero; row skipped", path, row));
-        ok = false;
-      }
-      if (ok) ang = quaternion_to_angles_deg(q[0], q[1], q[2], q[3]);
+    for (const auto& n : parser->notes()) warn(fmt::format("{}:{}: {}", path, row, n));
+    SensorSeries& s = out.sensors[r.sensor];
+    s.t.push_back(r.time);
+    for (int a = 0; a < 3; ++a) {
+      s.angle[a].push_back(r.angle[a]);
+      if (r.has_omega) s.omega[a].push_back(r.omega[a]);
+      if (r.has_acc) s.acc[a].push_back(r.acc[a]);
+      if (r.has_stress) s.stress_kpa[a].push_back(r.stress_kpa[a]);
     }
-    if (!ok) continue;
-    const std::string name = c_sensor >= 0 ? cells[c_sensor] : std::string("1");
-    if (name.empty()) {
-      warn(fmt::format("{}:{}: column 'sensor' is empty; row skipped", path, row));
-      continue;
-    }
-    SensorSeries& s = out.sensors[name];
-    if (!s.t.empty() && time <= s.t.back()) {
-      warn(fmt::format("{}:{}: column 'time': {} {} the previous time {} of sensor {} (row {}); row skipped", path,
-                       row, cells[c_time], time == s.t.back() ? "repeats" : "is before", s.t.back(), name,
-                       last_row[name]));
-      continue;
-    }
-    auto optional = [&](const std::array<int, 3>& c, bool have, std::array<std::vector<double>, 3>& dst) {
-      if (!have) return;
-      for (int a = 0; a < 3; ++a) {
-        const auto x = number(cells[c[a]]);
-        if (!x) warn(fmt::format("{}:{}: column '{}': '{}' is not a number; kept as missing", path, row, header[c[a]],
-                                 cells[c[a]]));
-        dst[a].push_back(x ? *x : std::nan(""));
-      }
-    };
-    s.t.push_back(time);
-    for (int a = 0; a < 3; ++a) s.angle[a].push_back(ang[a]);
-    optional(c_omega, have_omega, s.omega);
-    optional(c_acc, have_acc, s.acc);
-    last_row[name] = row;
+    if (r.has_temperature) s.temperature_c.push_back(r.temperature_c);
     ++out.rows_used;
   }
   if (out.rows_used == 0)
