@@ -18,6 +18,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)  # fusion/line_stream: the reader thread of --sensor-stream
 
 option(PAVEDEM_TESTS "Build the test suite" ON)
 option(PAVEDEM_BENCH "Build the benchmarks" OFF)
@@ -32,7 +33,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/pavedem/io/re
 target_include_directories(pavedem_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(pavedem_core PUBLIC PAVEDEM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pavedem_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                      tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX)
+                      tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX Threads::Threads)
 
 # The built-in default scene (`pavedem run` with no scene) is examples/default.toml, compiled in.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/default.toml)
