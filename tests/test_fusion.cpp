@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "pavedem/fusion/kalman.hpp"
+#include "pavedem/scenario/gyratory.hpp"
 
 using namespace pavedem;
 using namespace pavedem::fusion;
@@ -85,4 +86,16 @@ TEST(FusionShepard, WeightsAndCutoff) {
   EXPECT_EQ(w[0] + w[1], 0.0);
   const Vec6 v = shepard_spread(s, {Vec6::Constant(1.0), Vec6::Constant(6.0)}, Vec3(1, 0, 0), 2.0);
   EXPECT_NEAR(v[4], 0.8 * 1.0 + 0.2 * 6.0, 1e-12);
+}
+
+TEST(FusionAngles, OrientationFromAnglesInvertsTheSensorConvention) {
+  // Accumulated angles past 180 degrees survive the round trip when unwrapped near the previous reading.
+  const Quat q0 = Quat(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+  const Vec3 a(3.5, -0.4, -4.0);  // rad: roll and yaw beyond pi
+  const Quat q = orientation_from_angles(q0, a);
+  const Vec3 back = accumulated_angles(q0, q, a + Vec3(0.1, -0.05, 0.1));
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(back[k], a[k], 1e-12) << k;
+  // R = Rz Ry Rx: a pure roll is a turn about the reference frame's x axis.
+  const Quat roll = orientation_from_angles(Quat::Identity(), Vec3(0.3, 0, 0));
+  EXPECT_NEAR((roll * Vec3::UnitY() - Vec3(0, std::cos(0.3), std::sin(0.3))).norm(), 0.0, 1e-15);
 }

@@ -25,7 +25,7 @@ PAVEDEM = os.environ.get("PAVEDEM", "")
 TMP = tempfile.mkdtemp(prefix="pavedem_fusion_")
 
 # A small coarse-only specimen (about 120 stones and a 10 mm sensor) in a 40 mm mould, gyrated 8 times at 16 x lab
-# speed. ROLLING is replaced: the truth has rolling resistance between stones, the model none.
+# speed. ROLLING is replaced: the truth has a rolling friction of 0.3 between stones, the model 0.05.
 SCENE = """
 [simulation]
 seed = 4
@@ -73,7 +73,7 @@ settle_max = 0.15
 pressure_ramp = 0.02
 layers = 8
 vtk_at = []
-track_near = 6
+track_near = 30
 [[sensor]]
 name = "s"
 diameter = 0.01
@@ -82,7 +82,7 @@ depth = 0.5
 rate = 50
 """
 TRUTH = SCENE.replace("ROLLING", 'rolling_friction = 0.3\nrolling_model = "epsd"')
-MODEL = SCENE.replace("ROLLING", "")
+MODEL = SCENE.replace("ROLLING", 'rolling_friction = 0.05\nrolling_model = "epsd"')
 FUSION = """
 [fusion]
 lab_file = "lab.csv"
@@ -91,6 +91,7 @@ q_angle = 1.0
 q_omega = 100.0
 r_angle = 0.04
 r_omega = 4.0
+cutoff = 0.02
 """
 
 
@@ -181,24 +182,43 @@ def test_twin_experiment_fusion_halves_the_sensor_error():
     assert e_fused <= 0.5 * e_orig, (e_orig, e_fused)
 
 
+def relative_rotation_per_cycle(path, pid, cycle=2.0):
+    """Peak-valley of each angle per 2 s (30 rpm) cycle, combined: the seeds' relative rotation."""
+    cycles = {}
+    for t, a in angles(path, "particle", pid).items():
+        cycles.setdefault(int(t // cycle), []).append(a)
+    return {k: math.sqrt(sum((max(x[i] for x in v) - min(x[i] for x in v)) ** 2 for i in range(3)))
+            for k, v in cycles.items() if len(v) >= 50}
+
+
 def test_twin_experiment_particles_near_the_sensor_move_toward_the_truth():
-    # The Shepard effect: the tracked particles (the 6 nearest to the sensor) of the fused model are nearer the
-    # truth's same particles than the unfused model's are.
-    t_rows = rows(os.path.join(truth(), "tracked.csv"))
-    ids = sorted({r["particle"] for r in t_rows})
-    assert len(ids) == 6, ids
+    # The Shepard effect: the tracked particles (the 30 nearest to the sensor in the loose placement) of the fused
+    # model are nearer the truth's same particles than the unfused model's are, in their angles over time and in
+    # their relative rotation per cycle.
+    tracked = os.path.join(truth(), "tracked.csv")
+    ids = sorted({r["particle"] for r in rows(tracked)})
+    assert len(ids) == 30, ids
     better = 0
     total_o = total_f = 0.0
     for pid in ids:
-        tr = angles(os.path.join(truth(), "tracked.csv"), "particle", pid)
+        tr = angles(tracked, "particle", pid)
         eo = rms(angles(os.path.join(original(), "tracked.csv"), "particle", pid), tr)
         ef = rms(angles(os.path.join(fused(), "tracked.csv"), "particle", pid), tr)
         better += ef < eo
         total_o += eo
         total_f += ef
-    print(f"    tracked particles, mean RMS error: original {total_o / 6:.2f} deg, fused {total_f / 6:.2f} deg; "
-          f"{better} of 6 nearer the truth")
-    assert total_f < 0.8 * total_o and better >= 4, (total_o, total_f, better)
+    print(f"    tracked particles, mean RMS angle error against the truth: original {total_o / 30:.1f} deg, fused "
+          f"{total_f / 30:.1f} deg; {better} of 30 nearer the truth")
+    assert total_f < 0.7 * total_o and better >= 20, (total_o, total_f, better)
+
+    def median_rr(run):
+        per = [relative_rotation_per_cycle(os.path.join(run, "tracked.csv"), pid) for pid in ids]
+        return {k: sorted(c[k] for c in per)[len(per) // 2] for k in per[0]}
+
+    t, o, f = median_rr(truth()), median_rr(original()), median_rr(fused())
+    print("    median relative rotation per cycle (deg): truth", [round(t[k]) for k in sorted(t)], "original",
+          [round(o[k]) for k in sorted(t)], "fused", [round(f[k]) for k in sorted(t)])
+    assert sum(abs(f[k] - t[k]) for k in t) < 0.5 * sum(abs(o[k] - t[k]) for k in t)
 
 
 def test_fusion_csv_and_summary():
@@ -227,8 +247,13 @@ def test_fusion_csv_and_summary():
 
 def test_analysis_compares_original_fused_and_measured():
     out = fused()
-    r = run("analyze", out, "--baseline", original(), "--no-plots")
+    r = run("analyze", out, "--baseline", original())
     assert r.returncode == 0, r.stderr
+    assert "warning" not in r.stderr, r.stderr
+    for png in ("fusion_relative_rotation.png", "fusion_percent_rr.png", "fusion_angles.png"):
+        assert os.path.getsize(os.path.join(out, png)) > 10000, png
+    page = open(os.path.join(out, "report.html")).read()
+    assert "Sensor fusion: original model, fused model, measurement" in page and original() in page
     a = json.load(open(os.path.join(out, "analysis.json")))["fusion"]
     e = a["sensors"]["s"]
     for k in ("measured", "fused", "original"):
@@ -330,7 +355,7 @@ def test_bad_fusion_input_names_the_key():
     lab_file()
     cases = [
         (FUSION.replace('lab_file = "lab.csv"', 'lab_file = "nope.csv"'), "fusion.lab_file", "nope.csv"),
-        (FUSION + "rate = -1\n", "fusion.rate", "> 0"),
+        (FUSION.replace("rate = 16", "rate = -1"), "fusion.rate", "> 0"),
         (FUSION + "correct = \"some\"\n", "fusion.correct", "all"),
         (FUSION + "r_cov = 5\n", "fusion.r_cov", "positive definite"),
         (FUSION + "[fusion.map]\nnobody = \"s\"\n", "fusion.map.nobody", "no sensor"),

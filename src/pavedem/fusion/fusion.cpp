@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
 
 #include "pavedem/analysis/sensor_file.hpp"
+#include "pavedem/analysis/signal.hpp"
 
 namespace pavedem::fusion {
 
@@ -147,6 +149,13 @@ void SensorFusion::stop(const std::string& why) {
 }
 
 void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::string& csv) {
+  // Timed for the summary only (the benchmark of docs/benchmarks.md); nothing computed depends on it.
+  const auto t0 = std::chrono::steady_clock::now();
+  struct Timer {
+    std::chrono::steady_clock::time_point t0;
+    double& total;
+    ~Timer() { total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+  } timer{t0, wall_seconds_};
   const FusionSettings& s = settings;
   const double T = 1.0 / s.rate;
   while (next_update_ <= lab + 1e-12) next_update_ += T;
@@ -156,10 +165,19 @@ void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::strin
     return;
   }
   const double tau = lab + s.time_offset;  // on the measurement's clock
+  const auto w0 = std::chrono::steady_clock::now();
   feed_->reach(tau + 0.5 * T);
-  const double deg = kPi / 180.0;
+  wait_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   std::vector<Vec3> where;
-  std::vector<Vec6> correction;
+  std::vector<Vec6> correction, measured;
+  std::vector<Mat6> gain;
+  const bool spread_measurement = s.correct == FusionSettings::Correct::All && s.spread == FusionSettings::Spread::Measurement;
+  if (spread_measurement && q0_.empty()) {  // the first update: the reference orientations
+    const Particles& P = w.particles;
+    q0_.resize(P.size());
+    last_.assign(P.size(), Vec3::Zero());
+    for (std::size_t p = 0; p < P.size(); ++p) q0_[static_cast<std::size_t>(P.id[p])] = P.q[p];
+  }
   std::size_t ended = 0;
   for (std::size_t f = 0; f < sensors_.size(); ++f) {
     const std::size_t k = sensors_[f];
@@ -189,6 +207,9 @@ void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::strin
     }
     Vec3 a, om;
     g.sensor_rotation(w, k, a, om);
+    const std::uint32_t sp = w.index_of_id(g.sensor_ids[k]);
+    const Quat q_before = w.particles.q[sp];
+    const Vec3 w_before = w.particles.omega[sp];
     Vec6 model;
     model << a, om;
     RotationKalman& kf = kf_[f];
@@ -203,8 +224,16 @@ void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::strin
       fmt::format_to(std::back_inserter(csv), "{:.9g},{},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g}\n", lab,
                      model_name_[f], axis[c], model[c], z[c], fused[c], kf.gain()(c, c), kf.innovation()[c],
                      model[c + 3], z[c + 3], s.correct_omega ? fused[c + 3] : model[c + 3]);
-    where.push_back(w.particles.x[w.index_of_id(g.sensor_ids[k])]);
-    correction.push_back(d);
+    // The correction as the sensor felt it in the world frame: the rotation from its predicted to its fused
+    // orientation (a rotation vector, rad) and the change of its angular velocity (rad/s, simulated time).
+    const Eigen::AngleAxisd turn((w.particles.q[sp] * q_before.conjugate()).normalized());
+    Vec6 dw;
+    dw << turn.angle() * turn.axis(), w.particles.omega[sp] - w_before;
+    if (turn.angle() > kPi) dw.head<3>() = (turn.angle() - 2.0 * kPi) * turn.axis();
+    where.push_back(w.particles.x[sp]);
+    correction.push_back(dw);
+    measured.push_back(z);
+    gain.push_back(kf.gain());
   }
   if (ended == sensors_.size() && !sensors_.empty()) {
     stop(fmt::format("{} has no measurement after {:.6g} s", feed_->describe(), tau));
@@ -216,20 +245,38 @@ void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::strin
   Particles& P = w.particles;
   std::vector<std::uint8_t> is_sensor(P.size(), 0);
   for (std::int64_t id : g.sensor_ids) is_sensor[w.index_of_id(id)] = 1;
-  const double to_sim = deg * g.settings.speed_up;
   const auto n = static_cast<std::ptrdiff_t>(P.size());
+  const double s_up = g.settings.speed_up, rad = kPi / 180.0;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t pi = 0; pi < n; ++pi) {
     const auto p = static_cast<std::size_t>(pi);
     if (is_sensor[p]) continue;
     const std::vector<double> wt = shepard_weights(where, P.x[p], s.shepard_power, s.cutoff);
+    if (spread_measurement) {
+      // The particle as a sensor of its own: its state in the sensors' convention, the interpolated measurement
+      // and gain, the same update.
+      double sum = 0.0;
+      Vec6 zp = Vec6::Zero();
+      Mat6 Kp = Mat6::Zero();
+      for (std::size_t k = 0; k < wt.size(); ++k) zp += wt[k] * measured[k], Kp += wt[k] * gain[k], sum += wt[k];
+      if (sum == 0.0) continue;
+      const auto id = static_cast<std::size_t>(P.id[p]);
+      const Vec3 a = accumulated_angles(q0_[id], P.q[p], last_[id]);
+      Vec6 x;
+      x << a / rad, (P.q[p].conjugate() * P.omega[p]) / (rad * s_up);
+      const Vec6 xf = x + Kp * (zp - x);
+      last_[id] = xf.head<3>() * rad;
+      P.q[p] = orientation_from_angles(q0_[id], last_[id]);
+      if (s.correct_omega) P.omega[p] = P.q[p] * (xf.tail<3>() * (rad * s_up));
+      continue;
+    }
     Vec6 d = Vec6::Zero();
     for (std::size_t k = 0; k < wt.size(); ++k) d += wt[k] * correction[k];
     if (d.isZero(0.0)) continue;
-    // The angle corrections turn the particle about its own axes (first order in the correction); the rate
-    // corrections add to its body angular velocity.
-    P.q[p] = (P.q[p] * small_rotation(d.head<3>() * deg)).normalized();
-    if (s.correct_omega) P.omega[p] += P.q[p] * (d.tail<3>() * to_sim);
+    // Turned as the sensors were, in the world frame (weighted rotation vectors: exact to first order in the
+    // corrections, which one update keeps small), and their angular velocity changes added.
+    P.q[p] = (small_rotation(d.head<3>()) * P.q[p]).normalized();
+    if (s.correct_omega) P.omega[p] += d.tail<3>();
   }
 }
 
@@ -251,6 +298,8 @@ nlohmann::json SensorFusion::summary() const {
   j["sensors"] = model_name_;
   j["lab_sensors"] = lab_name_;
   j["max_angle_correction_deg"] = max_correction_deg_;
+  j["wall_seconds"] = wall_seconds_;
+  j["wall_seconds_waiting"] = wait_seconds_;
   j["stopped"] = stopped_why_;
   if (feed_) feed_->summary(j);
   return j;
@@ -264,6 +313,8 @@ void SensorFusion::save(BinaryWriter& out) const {
   out.put(skipped_);
   out.put(max_correction_deg_);
   out.put_string(stopped_why_);
+  out.put_vector(q0_);
+  out.put_vector(last_);
   out.put<std::uint64_t>(kf_.size());
   for (const RotationKalman& kf : kf_) {
     for (int a = 0; a < 6; ++a) out.put(kf.state()[a]);
@@ -279,6 +330,8 @@ void SensorFusion::restore(BinaryReader& in) {
   in.get(skipped_);
   in.get(max_correction_deg_);
   stopped_why_ = in.get_string();
+  in.get_vector(q0_);
+  in.get_vector(last_);
   if (in.get<std::uint64_t>() != kf_.size()) throw InputError("the checkpoint has another number of fused sensors");
   for (RotationKalman& kf : kf_) {
     Vec6 x;

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -39,6 +40,10 @@ struct FusionSettings {
   double shepard_power = 2.0;
   double cutoff = 0.0;             ///< m; particles farther than this from every sensor are not corrected (0: none)
   enum class Correct { All, Sensors } correct = Correct::All;
+  /// What reaches the other particles (docs/fusion.md): each particle is pulled toward the Shepard-interpolated
+  /// measurement with the interpolated gain, as if it were a sensor ("measurement"), or receives the interpolated
+  /// correction the sensors received ("correction").
+  enum class Spread { Measurement, Correction } spread = Spread::Measurement;
   bool correct_omega = true;       ///< also set the angular velocities (else the angles only)
   bool stop_at_stream_end = false; ///< when the stream closes: end the run (true) or go on unfused (false)
   double stream_timeout = 0.0;     ///< wall s to wait for a stream row before treating it as closed (0: forever)
@@ -69,6 +74,7 @@ class MeasurementFeed {
   virtual void summary(nlohmann::json& j) const { (void)j; }
   std::map<std::string, LabSeries> series;  ///< by lab sensor name
   std::vector<std::string> wanted;           ///< the lab sensors the fusion uses (reach() waits for these)
+  std::function<bool()> interrupted;         ///< when set and true, reach() stops waiting (a signal arrived)
 };
 
 /// The whole lab file, read at once (low-passed forward and backward when asked).
@@ -99,6 +105,10 @@ class SensorFusion {
   /// True once the source is exhausted and the settings say the run ends with it.
   bool wants_stop() const { return stop_requested_; }
   bool active() const { return active_; }
+  /// A waiting stream gives up when `f` returns true (the run loop's signal flag).
+  void set_interrupt(std::function<bool()> f) {
+    if (feed_) feed_->interrupted = std::move(f);
+  }
   std::string status() const;
   nlohmann::json summary() const;
 
@@ -121,6 +131,12 @@ class SensorFusion {
   std::uint64_t updates_ = 0, skipped_ = 0;
   std::string stopped_why_;
   double max_correction_deg_ = 0.0;
+  double wall_seconds_ = 0.0;  // spent in update(), waiting for a stream included (reported only)
+  double wait_seconds_ = 0.0;  // of which waiting in reach()
+  // Spread::Measurement: every particle's orientation at the first update and its last accumulated angles (rad),
+  // by particle id.
+  std::vector<Quat> q0_;
+  std::vector<Vec3> last_;
 };
 
 }  // namespace pavedem::fusion

@@ -31,6 +31,7 @@ class StreamFeed : public MeasurementFeed {
     auto last_note = Clock::now();
     const auto began = Clock::now();
     while (!closed_ && !holds(t)) {
+      if (interrupted && interrupted()) break;  // the run writes its checkpoint and stops
       if (!in_->wait(std::chrono::milliseconds(200))) {
         const double waited = std::chrono::duration<double>(Clock::now() - began).count();
         if (timeout_s_ > 0.0 && waited >= timeout_s_) {

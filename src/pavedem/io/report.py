@@ -199,6 +199,55 @@ def main():
                                              "equal-solid-angle bin of directions over f_0 (a unit sphere is "
                                              "isotropic).")
 
+    # Fusion (docs/fusion.md): the fused model, the measurement and the original model (--baseline).
+    comp = read_csv(os.path.join(run, "fusion_comparison.csv")) if run else []
+    fusion_rows = read_csv(os.path.join(run, "fusion.csv")) if run else []
+    if comp:
+        by = {}
+        for r in comp:
+            by.setdefault(r["sensor"], []).append(r)
+        for kind, col, label in (("relative_rotation", "rr_{}_deg", "relative rotation (deg)"),
+                                 ("percent_rr", "percent_rr_{}", "percent relative rotation (%)")):
+            fig, axes = plt.subplots(1, len(by), figsize=(5.2 * len(by), 3.8), squeeze=False)
+            for ax, (name, rows) in zip(axes[0], sorted(by.items())):
+                n = [num(r["gyration"]) for r in rows]
+                for src, style in (("measured", "k-"), ("original", "C3--"), ("fused", "C0-")):
+                    v = [num(r[col.format(src)]) for r in rows]
+                    if any(not math.isnan(x) for x in v):
+                        ax.plot(n, v, style, marker="o", ms=3, label=src)
+                ax.set_xlabel("gyration cycle")
+                ax.set_ylabel(label)
+                ax.set_title(f"sensor {name}")
+                ax.grid(True, alpha=0.3)
+                ax.legend(fontsize=8)
+            save(fig, out, f"fusion_{kind}.png", made)
+        captions["fusion_relative_rotation.png"] = ("Relative rotation per cycle of each fused sensor: measured, the "
+                                                    "original (unfused) model and the fused model (seed 000 Figs. "
+                                                    "10-11).")
+        captions["fusion_percent_rr.png"] = "Percent relative rotation of the same (seed 000 Fig. 14)."
+    if fusion_rows:
+        by = {}
+        for r in fusion_rows:
+            by.setdefault((r["sensor"], r["axis"]), []).append(r)
+        names = sorted({k[0] for k in by})
+        fig, axes = plt.subplots(len(names), 3, figsize=(14, 3.0 * len(names)), squeeze=False)
+        for i, name in enumerate(names):
+            for j, axis in enumerate("xyz"):
+                rows = by.get((name, axis), [])
+                t = [num(r["time"]) for r in rows]
+                ax = axes[i][j]
+                ax.plot(t, [num(r["measured_deg"]) for r in rows], "k.", ms=1.5, label="measured")
+                ax.plot(t, [num(r["predicted_deg"]) for r in rows], "C3-", lw=0.8, label="predicted (DEM)")
+                ax.plot(t, [num(r["fused_deg"]) for r in rows], "C0-", lw=0.8, label="fused")
+                ax.set_title(f"sensor {name}, angle {axis}", fontsize=9)
+                ax.set_xlabel("lab time (s)")
+                ax.set_ylabel("deg")
+                ax.grid(True, alpha=0.3)
+        axes[0][0].legend(fontsize=7)
+        save(fig, out, "fusion_angles.png", made)
+        captions["fusion_angles.png"] = ("fusion.csv: at each update, the DEM's predicted angle, the measurement and "
+                                         "the fused angle the sensor particle was set to.")
+
     # report.html
     def table(d, title):
         rows = "".join(f"<tr><th>{html.escape(str(k))}</th><td>{html.escape(json.dumps(v) if isinstance(v, (dict, list)) else str(v))}</td></tr>"
@@ -218,6 +267,27 @@ def main():
         parts.append(table(analysis["volumetrics"], "Volumetrics"))
     for name, s in sensors.items():
         parts.append(table(s, f"Sensor {name}"))
+    fz = analysis.get("fusion", {})
+    if fz.get("sensors"):
+        head = ("<tr><th>sensor</th><th>N measured</th><th>N original</th><th>N fused</th><th>stabilised RR measured"
+                "</th><th>original</th><th>fused</th><th>RMS angle error original</th><th>fused</th></tr>")
+        body = ""
+        for name, e in fz["sensors"].items():
+            def get(src, key):
+                v = e.get(src, {}).get(key)
+                return "-" if v is None else (f"{v:.3g}" if isinstance(v, float) else str(v))
+            err = e.get("rms_angle_error_deg", {})
+            body += (f"<tr><td>{html.escape(name)}</td><td>{get('measured', 'transition_cycle')}</td>"
+                     f"<td>{get('original', 'transition_cycle')}</td><td>{get('fused', 'transition_cycle')}</td>"
+                     f"<td>{get('measured', 'stabilised_relative_rotation_deg')}</td>"
+                     f"<td>{get('original', 'stabilised_relative_rotation_deg')}</td>"
+                     f"<td>{get('fused', 'stabilised_relative_rotation_deg')}</td>"
+                     f"<td>{'-' if err.get('original') is None else format(err['original'], '.3g')}</td>"
+                     f"<td>{'-' if err.get('fused') is None else format(err['fused'], '.3g')}</td></tr>")
+        parts.append("<h2>Sensor fusion: original model, fused model, measurement (seed 000 Table 5)</h2>"
+                     f"<p>Measurement: {html.escape(str(fz.get('measurement')))}; original model: "
+                     f"{html.escape(str(fz.get('baseline') or '(not given: pavedem analyze RUN --baseline UNFUSED_RUN)'))}"
+                     f"</p><table>{head}{body}</table>")
     for name, s in analysis.get("networks", {}).items():
         parts.append(table(s, f"Contact network {name}"))
     parts.append(table(analysis.get("methods", {}), "Methods"))

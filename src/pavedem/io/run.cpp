@@ -263,6 +263,7 @@ RunSummary run_loop(Scene& scene, const RunOptions& options, RunState st, bool r
   Recorder rec(scene, options.out_dir, resumed ? &st : nullptr);
   std::optional<GyratoryRecorder> grec;
   fusion::SensorFusion* fusion = scene.gyratory && scene.fusion ? &*scene.fusion : nullptr;
+  if (fusion) fusion->set_interrupt([] { return g_signal != 0; });
   if (scene.gyratory) grec.emplace(*scene.gyratory, options.out_dir, resumed ? &st.gyr : nullptr, fusion);
   auto mark = [&] {
     rec.mark(st);

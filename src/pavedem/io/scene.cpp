@@ -693,6 +693,9 @@ void read_fusion(Section& f, const fs::path& base, const GyratoryCompactor* g, f
   st.cutoff = f.number("cutoff", 0.0, Range::non_negative());
   const std::string correct = f.choice("correct", {"all", "sensors"}).value_or("all");
   st.correct = correct == "sensors" ? fusion::FusionSettings::Correct::Sensors : fusion::FusionSettings::Correct::All;
+  st.spread = f.choice("spread", {"measurement", "correction"}).value_or("measurement") == "correction"
+                  ? fusion::FusionSettings::Spread::Correction
+                  : fusion::FusionSettings::Spread::Measurement;
   st.correct_omega = f.boolean("correct_omega").value_or(true);
   st.stop_at_stream_end = f.choice("on_stream_end", {"continue", "stop"}).value_or("continue") == "stop";
   st.stream_timeout = f.number("stream_timeout", 0.0, Range::non_negative());
@@ -924,7 +927,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     if (!top.has("gyratory")) {
       f->error("enabled", "sensor fusion needs a gyratory specimen with sensors: add [mix], [gyratory] and [[sensor]]");
       f->finish({"lab_file", "rate", "start", "end", "time_offset", "q_angle", "q_omega", "r_angle", "r_omega", "r_cov",
-                 "estimate_r", "lowpass_hz", "shepard_power", "cutoff", "correct", "correct_omega", "on_stream_end",
+                 "estimate_r", "lowpass_hz", "shepard_power", "cutoff", "correct", "spread", "correct_omega", "on_stream_end",
                  "stream_timeout", "map"});
     } else {
       read_fusion(*f, base, scene.gyratory ? &*scene.gyratory : nullptr, fu);
@@ -1049,6 +1052,21 @@ std::string describe(const Scene& s) {
                        "= {:g} gyrations per simulated s; {:g} kPa by the {} plate; {} gyrations\n",
                        2e3 * c.radius, g.loose_height * 1e3, c.lifts, c.angle * 180.0 / kPi, c.rpm, c.speed_up,
                        c.frequency(), c.pressure / 1e3, c.ram_top ? "top" : "bottom", c.gyrations);
+    if (!g.tracked_ids.empty())
+      out += fmt::format("  tracked     {} particles near each sensor (tracked.csv)\n", c.track_near);
+  }
+  if (s.fusion) {
+    const fusion::FusionSettings& f = s.fusion->settings;
+    out += fmt::format("  fusion      {} at {:g} Hz of lab time; Q = diag({:g} deg2, {:g} (deg/s)2), R {}; spread to {} "
+                       "(Shepard power {:g}{})\n",
+                       f.lab_file.empty() ? std::string("a live stream (--sensor-stream)") : "lab file " + f.lab_file,
+                       f.rate, f.q_angle, f.q_omega,
+                       f.estimate_r ? std::string("from the file's noise")
+                                    : fmt::format("= diag({:g} deg2, {:g} (deg/s)2), cov {:g}", f.r_angle, f.r_omega, f.r_cov),
+                       f.correct == fusion::FusionSettings::Correct::Sensors ? "the sensors only"
+                       : f.spread == fusion::FusionSettings::Spread::Measurement ? "all particles as measurements"
+                                                                                 : "all particles as corrections",
+                       f.shepard_power, f.cutoff > 0.0 ? fmt::format(", cut-off {:g} m", f.cutoff) : std::string());
   }
   out += fmt::format("  time step   {:.6g} s ({}; critical {:.6g} s)\n", s.dt,
                      s.dt_auto ? fmt::format("auto, {} x critical", s.dt_safety) : "fixed", s.dt_critical);

@@ -322,15 +322,24 @@ std::vector<double> GyratoryCompactor::layer_packing(const World& w, int n, std:
   return vol;
 }
 
-Vec3 GyratoryCompactor::body_angles(const World& w, std::size_t b, std::int64_t id) const {
-  const std::uint32_t p = w.index_of_id(id);
-  // Orientation relative to the one at the start of recording, in the body's frame then:
-  // q_rel = q0^-1 q = Rz(yaw) Ry(pitch) Rx(roll); each angle unwrapped against the previous sample.
-  const Eigen::Matrix3d Rm = (q0_[b].conjugate() * w.particles.q[p]).normalized().toRotationMatrix();
+Vec3 accumulated_angles(const Quat& q0, const Quat& q, const Vec3& near) {
+  const Eigen::Matrix3d Rm = (q0.conjugate() * q).normalized().toRotationMatrix();
   const double roll = std::atan2(Rm(2, 1), Rm(2, 2));
   const double pitch = std::asin(std::clamp(-Rm(2, 0), -1.0, 1.0));
   const double yaw = std::atan2(Rm(1, 0), Rm(0, 0));
-  return {wrap_near(roll, last_angle_[b].x()), wrap_near(pitch, last_angle_[b].y()), wrap_near(yaw, last_angle_[b].z())};
+  return {wrap_near(roll, near.x()), wrap_near(pitch, near.y()), wrap_near(yaw, near.z())};
+}
+
+Quat orientation_from_angles(const Quat& q0, const Vec3& a) {
+  const Quat rel = Quat(Eigen::AngleAxisd(a.z(), Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(a.y(), Vec3::UnitY())) *
+                   Quat(Eigen::AngleAxisd(a.x(), Vec3::UnitX()));
+  return (q0 * rel).normalized();
+}
+
+Vec3 GyratoryCompactor::body_angles(const World& w, std::size_t b, std::int64_t id) const {
+  // Orientation relative to the one at the start of recording, in the body's frame then, each angle unwrapped
+  // against the previous sample.
+  return accumulated_angles(q0_[b], w.particles.q[w.index_of_id(id)], last_angle_[b]);
 }
 
 Vec3 GyratoryCompactor::read_tracked(const World& w, std::size_t k) {
@@ -348,10 +357,8 @@ void GyratoryCompactor::sensor_rotation(const World& w, std::size_t k, Vec3& ang
 void GyratoryCompactor::set_sensor_rotation(World& w, std::size_t k, const Vec3& angle_deg, const Vec3& omega_deg_s) {
   const std::uint32_t p = w.index_of_id(sensor_ids[k]);
   const Vec3 a = angle_deg * (kPi / 180.0);
-  const Quat rel = Quat(Eigen::AngleAxisd(a.z(), Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(a.y(), Vec3::UnitY())) *
-                   Quat(Eigen::AngleAxisd(a.x(), Vec3::UnitX()));
   Particles& P = w.particles;
-  P.q[p] = (q0_[k] * rel).normalized();
+  P.q[p] = orientation_from_angles(q0_[k], a);
   P.omega[p] = P.q[p] * (omega_deg_s * (kPi / 180.0) * settings.speed_up);
   // The next reading unwraps against the fused angles (the rotation matrix alone cannot tell turns apart).
   last_angle_[k] = a;

@@ -25,6 +25,12 @@
 
 namespace pavedem {
 
+/// The sensors' angle convention: the rotation from `q0` to `q` (q_rel = q0^-1 q) as ZYX Tait-Bryan angles,
+/// R(q_rel) = Rz(z) Ry(y) Rx(x), in rad, each unwrapped to the turn nearest `near` (accumulated angles).
+Vec3 accumulated_angles(const Quat& q0, const Quat& q, const Vec3& near);
+/// The orientation whose accumulated angles from `q0` are `angles` (rad): q0 Rz Ry Rx.
+Quat orientation_from_angles(const Quat& q0, const Vec3& angles);
+
 /// A sensor particle (SmartRock / SmartKli): a sphere of its own diameter and material.
 struct SensorSpec {
   std::string name;
