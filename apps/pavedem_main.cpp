@@ -68,6 +68,9 @@ int main(int argc, char** argv) {
   analyze->add_option("--sensor-file", aopt.sensor_file, "lab sensor CSV (time,angle_x_deg,angle_y_deg,angle_z_deg,...)");
   analyze->add_option("--baseline", aopt.baseline,
                       "an unfused run of the same scene: the original model in the comparison of a fused run");
+  analyze->add_option("--stress-calibration", aopt.stress_calibration,
+                      "voltage-to-stress calibration (TOML, seed 001 eq. 1; examples/sensors/) for a lab file with "
+                      "u_x, u_y, u_z columns");
   analyze->add_option("--rpm", aopt.rpm, "lab gyration speed, rev/min (default: from the run, else 30)")
       ->check(CLI::PositiveNumber);
   analyze->add_option("--out", aopt.out_dir, "results folder (default: the run folder, or LAB_analysis beside the file)");

@@ -7,7 +7,6 @@ input, a named pipe, TCP on 127.0.0.1) with malformed and out-of-order rows, a s
 
 Run by CTest with Debian's /usr/bin/python3. Environment: PAVEDEM = the built binary. Ends with "N passed, M failed".
 """
-import csv
 import filecmp
 import json
 import math
@@ -15,11 +14,15 @@ import os
 import signal
 import socket
 import subprocess
+import sys
 import tempfile
 import threading
 import time
 
 from harness import run_tests  # tests/py/harness.py: the shared runner
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from twin_experiment import angles, relative_rotation_per_cycle, rms, rows  # noqa: E402 (the twin's measures)
 
 PAVEDEM = os.environ.get("PAVEDEM", "")
 TMP = tempfile.mkdtemp(prefix="pavedem_fusion_")
@@ -138,26 +141,6 @@ def fused():
     return out
 
 
-def rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(row for row in f if not row.startswith("#")))
-
-
-def angles(path, key="sensor", name="s"):
-    """time -> (x, y, z) of one sensor (or tracked particle) of a sensors.csv / tracked.csv."""
-    out = {}
-    for r in rows(path):
-        if r[key] == name:
-            out[round(float(r["time"]), 6)] = tuple(float(r[f"angle_{a}_deg"]) for a in "xyz")
-    return out
-
-
-def rms(a, b):
-    common = sorted(set(a) & set(b))
-    assert len(common) > 50, len(common)
-    return math.sqrt(sum(sum((a[t][k] - b[t][k]) ** 2 for k in range(3)) for t in common) / len(common))
-
-
 def test_make_lab_file_adds_the_stated_noise():
     t = angles(os.path.join(truth(), "sensors.csv"))
     lab = rows(lab_file())
@@ -180,15 +163,6 @@ def test_twin_experiment_fusion_halves_the_sensor_error():
     print(f"    sensor angle RMS error against the truth: original {e_orig:.3f} deg, fused {e_fused:.3f} deg")
     assert e_orig > 1.0, f"the twin is too close to the truth to show anything ({e_orig} deg)"
     assert e_fused <= 0.5 * e_orig, (e_orig, e_fused)
-
-
-def relative_rotation_per_cycle(path, pid, cycle=2.0):
-    """Peak-valley of each angle per 2 s (30 rpm) cycle, combined: the seeds' relative rotation."""
-    cycles = {}
-    for t, a in angles(path, "particle", pid).items():
-        cycles.setdefault(int(t // cycle), []).append(a)
-    return {k: math.sqrt(sum((max(x[i] for x in v) - min(x[i] for x in v)) ** 2 for i in range(3)))
-            for k, v in cycles.items() if len(v) >= 50}
 
 
 def test_twin_experiment_particles_near_the_sensor_move_toward_the_truth():
@@ -270,6 +244,31 @@ def test_analysis_compares_original_fused_and_measured():
     assert list(c[0].keys()) == ["sensor", "gyration", "rr_measured_deg", "rr_fused_deg", "rr_original_deg",
                                  "percent_rr_measured", "percent_rr_fused", "percent_rr_original"]
     assert len(c) >= 6 and all(x["rr_original_deg"] != "" for x in c[1:6])
+
+
+def test_r_estimated_from_the_lab_file_and_a_low_passed_file():
+    # make-lab-file added 0.2 deg and 2 deg/s of white noise: estimate_r should find about 0.04 deg^2 and 4 (deg/s)^2
+    # (the truth's own fast fluctuations add a little).
+    lab_file()
+    out = once("estimated", MODEL + FUSION + "estimate_r = true\n")
+    s = json.load(open(os.path.join(out, "summary.json")))["fusion"]
+    r = s["r"]["s"]
+    assert r["estimated"] and all(0.03 < v < 0.07 for v in r["angle_deg2"]), r
+    # The rates: at least the 4 (deg/s)^2 added; the truth's own rates fluctuate above the cut-off too (contacts
+    # rattle faster than 4 Hz), which the residual method cannot tell from noise.
+    assert all(3.0 < v < 100.0 for v in r["omega_deg2_s2"]), r
+    assert s["updates"] > 200, s
+    tr = angles(os.path.join(truth(), "sensors.csv"))
+    e = rms(angles(os.path.join(out, "sensors.csv")), tr)
+    print(f"    estimated R: angle {[round(v, 4) for v in r['angle_deg2']]} deg^2, rate "
+          f"{[round(v, 2) for v in r['omega_deg2_s2']]} (deg/s)^2; sensor RMS error {e:.2f} deg")
+    assert e < 0.5 * rms(angles(os.path.join(original(), "sensors.csv")), tr)
+    # Low-passed measurements: R shrinks by the share of white noise the filter passes (about 0.4 at 10 Hz of 50).
+    lp = once("lowpassed", MODEL + FUSION + "estimate_r = true\nlowpass_hz = 10\n")
+    r2 = json.load(open(os.path.join(lp, "summary.json")))["fusion"]["r"]["s"]
+    for a, b in zip(r2["angle_deg2"], r["angle_deg2"]):
+        assert 0.2 * b < a < 0.7 * b, (a, b)
+    assert rms(angles(os.path.join(lp, "sensors.csv")), tr) < 0.5 * rms(angles(os.path.join(original(), "sensors.csv")), tr)
 
 
 def stream_rows(extra_bad=False):

@@ -26,10 +26,24 @@ double interp(const std::vector<double>& t, const std::vector<double>& v, double
   return v[k - 1] + a * (v[k] - v[k - 1]);
 }
 
+/// The share of white noise's variance that the zero-phase low-pass (cut-off fc at sample rate fs) lets through:
+/// (1/pi) int_0^pi |H(e^jw)|^4 dw (|H|^2 forwards and backwards), by the midpoint rule.
+double lowpass_noise_share(double fc, double fs) {
+  const analysis::Biquad q = analysis::butterworth_lowpass(fc, fs);
+  constexpr int kN = 4000;
+  double sum = 0.0;
+  for (int k = 0; k < kN; ++k) {
+    const double g = analysis::biquad_gain(q, (k + 0.5) / kN * 0.5 * fs, fs);
+    sum += g * g * g * g;
+  }
+  return sum / kN;
+}
+
 class FileFeed : public MeasurementFeed {
  public:
-  FileFeed(const std::string& path, double lowpass_hz) : path_(path) {
-    analysis::SensorFile f = analysis::read_sensor_file(path);
+  FileFeed(const std::string& path, double lowpass_hz, const analysis::StressCalibration* cal) : path_(path) {
+    analysis::SensorFile f = analysis::read_sensor_file(path, cal);
+    raw_ = f.sensors;  // for the noise estimate, which needs the noise the filter takes out
     if (lowpass_hz > 0.0)
       for (auto& [name, s] : f.sensors) analysis::lowpass_series(s, lowpass_hz);
     for (auto& [name, s] : f.sensors) {
@@ -47,6 +61,7 @@ class FileFeed : public MeasurementFeed {
   }
   void reach(double) override {}
   bool exhausted() const override { return true; }
+  std::map<std::string, analysis::SensorSeries> raw_;
   std::string describe() const override { return "lab file " + path_; }
   void summary(nlohmann::json& j) const override {
     j["source"] = "file";
@@ -70,21 +85,20 @@ Vec3 LabSeries::omega_at(double x) const {
   return {interp(t, omega[0], x), interp(t, omega[1], x), interp(t, omega[2], x)};
 }
 
-std::unique_ptr<MeasurementFeed> open_lab_file(const std::string& path, double lowpass_hz) {
-  return std::make_unique<FileFeed>(path, lowpass_hz);
+std::unique_ptr<MeasurementFeed> open_lab_file(const std::string& path, double lowpass_hz,
+                                               const analysis::StressCalibration* cal) {
+  return std::make_unique<FileFeed>(path, lowpass_hz, cal);
 }
 
-Mat6 estimate_measurement_noise(const LabSeries& s, double fc) {
-  analysis::SensorSeries a;
-  a.t = s.t;
-  a.angle = s.angle;
-  if (s.has_omega) a.omega = s.omega;
-  const analysis::NoiseEstimate n = analysis::estimate_noise(a, fc);
+Mat6 estimate_measurement_noise(const analysis::SensorSeries& raw, double fc, double lowpass_hz) {
+  const analysis::NoiseEstimate n = analysis::estimate_noise(raw, fc);
+  // Measurements low-passed before use carry only the share of the noise the filter passes.
+  const double share = lowpass_hz > 0.0 ? lowpass_noise_share(lowpass_hz, n.fs) : 1.0;
   Mat6 R = Mat6::Zero();
   for (int k = 0; k < 3; ++k) {
-    R(k, k) = n.var_angle[k];
-    R(k + 3, k + 3) = n.var_omega[k];
-    R(k, k + 3) = R(k + 3, k) = n.cov[k];
+    R(k, k) = share * n.var_angle[k];
+    R(k + 3, k + 3) = share * n.var_omega[k];
+    R(k, k + 3) = R(k + 3, k) = share * n.cov[k];
   }
   return R;
 }
@@ -93,13 +107,16 @@ void SensorFusion::open(const GyratoryCompactor& g) {
   const FusionSettings& s = settings;
   if (s.stream.empty() && s.lab_file.empty())
     throw InputError("[fusion] needs a lab_file, or a live stream given with --sensor-stream");
-  if (!s.stream.empty()) feed_ = open_stream(s.stream, s.lowpass_hz, s.stream_timeout);
-  else feed_ = open_lab_file(s.lab_file, s.lowpass_hz);
+  if (!s.stress_calibration.empty() && !calibration_)
+    calibration_ = analysis::StressCalibration::load(s.stress_calibration);
+  const analysis::StressCalibration* cal = calibration_ ? &*calibration_ : nullptr;
+  if (!s.stream.empty()) feed_ = open_stream(s.stream, s.lowpass_hz, s.stream_timeout, cal);
+  else feed_ = open_lab_file(s.lab_file, s.lowpass_hz, cal);
   for (const auto& [model, lab] : s.map) {
     const bool known = std::any_of(g.sensors.begin(), g.sensors.end(), [&](const SensorSpec& k) { return k.name == model; });
     if (!known) throw InputError(fmt::format("[fusion] map: the scene has no sensor \"{}\"", model));
   }
-  sensors_.clear(), lab_name_.clear(), model_name_.clear(), kf_.clear();
+  sensors_.clear(), lab_name_.clear(), model_name_.clear(), kf_.clear(), r_.clear();
   const double T = 1.0 / s.rate;
   Mat6 Q = Mat6::Zero(), R = Mat6::Zero();
   for (int k = 0; k < 3; ++k) {
@@ -126,14 +143,16 @@ void SensorFusion::open(const GyratoryCompactor& g) {
       if (!s.stream.empty())
         throw InputError("[fusion] estimate_r: R can be estimated from a lab file only, not from a live stream; give "
                          "r_angle, r_omega (and r_cov)");
+      const auto* file = static_cast<const FileFeed*>(feed_.get());
       const double fc = s.lowpass_hz > 0.0 ? s.lowpass_hz : s.rate / 4.0;
-      Rk = estimate_measurement_noise(feed_->series.at(lab), fc);
+      Rk = estimate_measurement_noise(file->raw_.at(lab), fc, s.lowpass_hz);
       for (int a = 0; a < 6; ++a) Rk(a, a) = std::max(Rk(a, a), 1e-12);  // a noiseless file still needs R > 0
     }
     sensors_.push_back(k);
     lab_name_.push_back(lab);
     model_name_.push_back(name);
     kf_.emplace_back(T, Q, Rk);
+    r_.push_back(Rk);
   }
   feed_->wanted = lab_name_;
   next_update_ = std::max(0.0, s.start);
@@ -298,6 +317,13 @@ nlohmann::json SensorFusion::summary() const {
   j["sensors"] = model_name_;
   j["lab_sensors"] = lab_name_;
   j["max_angle_correction_deg"] = max_correction_deg_;
+  for (std::size_t f = 0; f < r_.size(); ++f) {
+    const Mat6& R = r_[f];
+    j["r"][model_name_[f]] = {{"angle_deg2", {R(0, 0), R(1, 1), R(2, 2)}},
+                              {"omega_deg2_s2", {R(3, 3), R(4, 4), R(5, 5)}},
+                              {"cov_deg2_s", {R(0, 3), R(1, 4), R(2, 5)}},
+                              {"estimated", settings.estimate_r}};
+  }
   j["wall_seconds"] = wall_seconds_;
   j["wall_seconds_waiting"] = wait_seconds_;
   j["stopped"] = stopped_why_;

@@ -12,10 +12,12 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "pavedem/analysis/sensor_file.hpp"
 #include "pavedem/core/binary.hpp"
 #include "pavedem/fusion/kalman.hpp"
 #include "pavedem/scenario/gyratory.hpp"
@@ -27,6 +29,7 @@ namespace pavedem::fusion {
 struct FusionSettings {
   std::string lab_file;            ///< resolved path; empty when a live stream is given instead
   std::string stream;              ///< --sensor-stream SRC ("-", a named pipe, tcp:PORT); empty: the lab file
+  std::string stress_calibration;  ///< for lab rows with voltage columns (seed 001 eq. 1), or empty
   double rate = 16.0;              ///< updates per second of lab time
   double start = 0.0, end = 1e300; ///< lab seconds in which updates are made
   double time_offset = 0.0;        ///< the measurement's time that is lab time 0 of the run (start of loading)
@@ -78,18 +81,21 @@ class MeasurementFeed {
 };
 
 /// The whole lab file, read at once (low-passed forward and backward when asked).
-std::unique_ptr<MeasurementFeed> open_lab_file(const std::string& path, double lowpass_hz);
+std::unique_ptr<MeasurementFeed> open_lab_file(const std::string& path, double lowpass_hz,
+                                               const analysis::StressCalibration* cal = nullptr);
 
 /// A live stream (fusion/line_stream.hpp: standard input, a named pipe or a TCP socket on 127.0.0.1) of rows like
 /// a lab file's, the first line being the header. Rows are parsed as they arrive; malformed and out-of-order rows are
 /// counted and skipped with a warning; reach() waits for rows when the run is ahead of the stream (at most
 /// `timeout_s` wall seconds per wait when > 0, after which the stream counts as closed). A causal low-pass filter
 /// is applied when asked.
-std::unique_ptr<MeasurementFeed> open_stream(const std::string& spec, double lowpass_hz, double timeout_s);
+std::unique_ptr<MeasurementFeed> open_stream(const std::string& spec, double lowpass_hz, double timeout_s,
+                                             const analysis::StressCalibration* cal = nullptr);
 
 /// The noise of a lab file's signals as a Kalman R (diagonal variances, angle-rate covariances per axis), in the
-/// fusion's units; see docs/fusion.md for the method.
-Mat6 estimate_measurement_noise(const LabSeries& s, double fc);
+/// fusion's units: residuals about the zero-phase low-pass at `fc` (analysis::estimate_noise), times the share of
+/// white noise that the measurement's own low-pass (`lowpass_hz`, 0: none) lets through; see docs/fusion.md.
+Mat6 estimate_measurement_noise(const analysis::SensorSeries& raw, double fc, double lowpass_hz);
 
 class SensorFusion {
  public:
@@ -122,10 +128,12 @@ class SensorFusion {
  private:
   void stop(const std::string& why);
   std::unique_ptr<MeasurementFeed> feed_;
+  std::optional<analysis::StressCalibration> calibration_;
   std::vector<std::size_t> sensors_;      // fused model sensors (indices into g.sensors)
   std::vector<std::string> lab_name_;     // their lab sensor names
   std::vector<std::string> model_name_;
   std::vector<RotationKalman> kf_;
+  std::vector<Mat6> r_;                   // the R of each filter (for the summary)
   double next_update_ = 0.0;              // lab s
   bool active_ = false, stop_requested_ = false;
   std::uint64_t updates_ = 0, skipped_ = 0;

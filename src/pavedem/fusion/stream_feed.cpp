@@ -21,8 +21,8 @@ constexpr std::uint64_t kMaxWarnings = 20;
 
 class StreamFeed : public MeasurementFeed {
  public:
-  StreamFeed(const std::string& spec, double lowpass_hz, double timeout_s)
-      : in_(LineStream::open(spec)), lowpass_hz_(lowpass_hz), timeout_s_(timeout_s) {
+  StreamFeed(const std::string& spec, double lowpass_hz, double timeout_s, const analysis::StressCalibration* cal)
+      : in_(LineStream::open(spec)), cal_(cal), lowpass_hz_(lowpass_hz), timeout_s_(timeout_s) {
     std::fprintf(stderr, "[pavedem] fusion: reading sensor rows from %s\n", in_->describe().c_str());
   }
 
@@ -111,7 +111,7 @@ class StreamFeed : public MeasurementFeed {
       if (first == std::string::npos || text[first] == '#') continue;
       if (!parser_) {
         try {
-          parser_.emplace(text, in_->describe());
+          parser_.emplace(text, in_->describe(), cal_);
         } catch (const InputError& e) {
           close(fmt::format("the first line is not a usable header: {}", e.what()));
           return;
@@ -165,6 +165,7 @@ class StreamFeed : public MeasurementFeed {
   }
 
   std::unique_ptr<LineStream> in_;
+  const analysis::StressCalibration* cal_;
   std::optional<analysis::SensorRowParser> parser_;
   std::vector<LineStream::Line> lines_;
   std::map<std::string, std::vector<analysis::LowPass>> filters_;
@@ -177,8 +178,9 @@ class StreamFeed : public MeasurementFeed {
 
 }  // namespace
 
-std::unique_ptr<MeasurementFeed> open_stream(const std::string& spec, double lowpass_hz, double timeout_s) {
-  return std::make_unique<StreamFeed>(spec, lowpass_hz, timeout_s);
+std::unique_ptr<MeasurementFeed> open_stream(const std::string& spec, double lowpass_hz, double timeout_s,
+                                             const analysis::StressCalibration* cal) {
+  return std::make_unique<StreamFeed>(spec, lowpass_hz, timeout_s, cal);
 }
 
 }  // namespace pavedem::fusion

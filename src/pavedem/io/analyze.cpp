@@ -122,8 +122,8 @@ double rms_angle_error(const analysis::SensorSeries& model, const fusion::LabSer
 /// Fusion comparison (issue 8; seed 000 Figs. 10-14, Table 5): the fused model (this run), the measurement it was
 /// fused with, and the unfused model of the same scene (--baseline), per fused sensor: relative rotation curves,
 /// transition cycle, stabilised and percent relative rotation, and the angle error against the measurement.
-void compare_fusion(const AnalyzeOptions& o, const json& run_summary, double cycle, double t0, json& j,
-                    AnalyzeResult& res) {
+void compare_fusion(const AnalyzeOptions& o, const analysis::StressCalibration* cal, const json& run_summary,
+                    double cycle, double t0, json& j, AnalyzeResult& res) {
   const json& fu = run_summary["fusion"];
   const fs::path run(o.run_dir);
   std::vector<std::string> names, labs;
@@ -135,7 +135,7 @@ void compare_fusion(const AnalyzeOptions& o, const json& run_summary, double cyc
   std::string meas_source;
   const std::string lab_file = o.sensor_file.empty() ? fu.value("lab_file", std::string()) : o.sensor_file;
   if (!lab_file.empty() && fs::exists(lab_file)) {
-    meas = analysis::read_sensor_file(lab_file).sensors;
+    meas = analysis::read_sensor_file(lab_file, cal).sensors;
     meas_source = lab_file;
   } else if (fs::exists(run / "fusion.csv")) {
     meas_source = (run / "fusion.csv").string() + " (measured_deg at the updates)";
@@ -224,6 +224,9 @@ void compare_fusion(const AnalyzeOptions& o, const json& run_summary, double cyc
 }  // namespace
 
 AnalyzeResult analyze(const AnalyzeOptions& o) {
+  std::optional<analysis::StressCalibration> calibration;
+  if (!o.stress_calibration.empty()) calibration = analysis::StressCalibration::load(o.stress_calibration);
+  const analysis::StressCalibration* cal = calibration ? &*calibration : nullptr;
   if (o.run_dir.empty() && o.sensor_file.empty())
     throw InputError("pavedem analyze needs a run folder or --sensor-file (or both)");
   if (!o.run_dir.empty() && !fs::is_directory(o.run_dir))
@@ -321,7 +324,7 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
     add_sensors(f, "model", cycle, model_timing ? std::optional<double>(model_t0) : std::nullopt, both ? "model:" : "");
   }
   if (!o.sensor_file.empty()) {
-    const analysis::SensorFile f = analysis::read_sensor_file(o.sensor_file);
+    const analysis::SensorFile f = analysis::read_sensor_file(o.sensor_file, cal);
     for (const auto& w : f.warnings) res.warnings.push_back(w);
     const double rpm = o.rpm > 0.0 ? o.rpm : 30.0;
     if (o.rpm <= 0.0) res.warnings.push_back("--rpm not given: the lab file is taken at 30 rpm");
@@ -333,7 +336,7 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
     add_sensors(f, "lab", 60.0 / rpm, std::nullopt, both ? "lab:" : "");
   }
   if (!o.run_dir.empty() && run_summary.contains("fusion") && model_timing)
-    compare_fusion(o, run_summary, model_cycle, model_t0, j, res);
+    compare_fusion(o, cal, run_summary, model_cycle, model_t0, j, res);
   else if (!o.baseline.empty())
     res.warnings.push_back("--baseline is for a run with [fusion] and its gyration timing: ignored");
   // Sensor heights from the run's summary: stabilised relative rotation against height (seed 000 Fig. 9).

@@ -669,6 +669,12 @@ void read_fusion(Section& f, const fs::path& base, const GyratoryCompactor* g, f
     if (!fs::is_regular_file(full, ec)) f.error("lab_file", fmt::format("cannot open \"{}\"", full.string()));
     st.lab_file = full.string();
   }
+  if (auto cal = f.string("stress_calibration")) {
+    const fs::path full = fs::path(*cal).is_absolute() ? fs::path(*cal) : base / *cal;
+    std::error_code ec;
+    if (!fs::is_regular_file(full, ec)) f.error("stress_calibration", fmt::format("cannot open \"{}\"", full.string()));
+    st.stress_calibration = full.string();
+  }
   st.rate = f.number("rate", 16.0, Range::positive());
   st.start = f.number("start", 0.0, Range::non_negative());
   st.end = f.number("end", 1e300, Range::positive());
@@ -927,7 +933,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     if (!top.has("gyratory")) {
       f->error("enabled", "sensor fusion needs a gyratory specimen with sensors: add [mix], [gyratory] and [[sensor]]");
       f->finish({"lab_file", "rate", "start", "end", "time_offset", "q_angle", "q_omega", "r_angle", "r_omega", "r_cov",
-                 "estimate_r", "lowpass_hz", "shepard_power", "cutoff", "correct", "spread", "correct_omega", "on_stream_end",
+                 "estimate_r", "stress_calibration", "lowpass_hz", "shepard_power", "cutoff", "correct", "spread", "correct_omega", "on_stream_end",
                  "stream_timeout", "map"});
     } else {
       read_fusion(*f, base, scene.gyratory ? &*scene.gyratory : nullptr, fu);
