@@ -373,6 +373,16 @@ def test_bad_fusion_input_names_the_key():
     assert os.path.exists(other)
 
 
+def test_the_example_is_this_twin():
+    # examples/fusion_twin.toml with its shipped lab file is the fused run above (same scene, same noisy record).
+    src = os.environ.get("PAVEDEM_SOURCE_DIR", os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+    out = os.path.join(TMP, "example")
+    r = run("run", os.path.join(src, "examples", "fusion_twin.toml"), "--out", out, "--threads", "1")
+    assert r.returncode == 0, r.stderr
+    for f in ("sensors.csv", "fusion.csv", "tracked.csv"):
+        assert filecmp.cmp(os.path.join(fused(), f), os.path.join(out, f), shallow=False), f
+
+
 def test_stopped_and_resumed_fused_run_equals_one_left_alone():
     ref = fused()
     out = os.path.join(TMP, "int")
