@@ -21,9 +21,6 @@ def main():
     ap.add_argument("--speed", type=float, default=1.0, help="times lab speed (default 1); 0: as fast as possible")
     ap.add_argument("--start", type=float, default=None, help="lab time that is sent at once (default: first row)")
     ap.add_argument("--tcp", type=int, default=None, help="send to 127.0.0.1:PORT instead of standard output")
-    ap.add_argument("--when", default=None, metavar="FILE",
-                    help="start the clock when FILE has a second line (e.g. RUN/sensors.csv: the run has begun "
-                         "loading, lab time 0); the header is sent at once")
     a = ap.parse_args()
     if a.tcp is not None:
         t0 = time.time()
@@ -54,16 +51,6 @@ def main():
                 col = header.index("time")
                 out.write(line + "\n")
                 out.flush()
-                if a.when:
-                    while True:
-                        try:
-                            with open(a.when) as w:
-                                if len(w.readlines()) >= 2:
-                                    break
-                        except OSError:
-                            pass
-                        time.sleep(0.05)
-                    begin = time.monotonic()
                 continue
             try:
                 t = float(line.split(",")[col])

@@ -81,6 +81,7 @@ def main():
     ap.add_argument("--noise", default="0.2")
     ap.add_argument("--omega-noise", default="2")
     ap.add_argument("--pavedem", default=os.environ.get("PAVEDEM", "build/pavedem"))
+    ap.add_argument("--reuse", action="store_true", help="keep the truth and original runs already in --out")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     out = os.path.abspath(a.out)
@@ -97,11 +98,14 @@ def main():
 
     truth, original, fused = (os.path.join(out, n) for n in ("truth", "original", "fused"))
     lab = os.path.join(out, "lab.csv")
-    print(f"twin: truth run ({' '.join(a.truth)})", file=sys.stderr)
-    run("run", a.scene, "--out", truth, "--threads", a.threads, *sets(a.truth))
+    done = lambda d: a.reuse and os.path.exists(os.path.join(d, "summary.json"))  # noqa: E731
+    if not done(truth):
+        print(f"twin: truth run ({' '.join(a.truth)})", file=sys.stderr)
+        run("run", a.scene, "--out", truth, "--threads", a.threads, *sets(a.truth))
     run("make-lab-file", truth, "--out", lab, "--angle-noise", a.noise, "--omega-noise", a.omega_noise, "--seed", "1")
-    print(f"twin: original model ({' '.join(a.model)})", file=sys.stderr)
-    run("run", a.scene, "--out", original, "--threads", a.threads, *sets(a.model))
+    if not done(original):
+        print(f"twin: original model ({' '.join(a.model)})", file=sys.stderr)
+        run("run", a.scene, "--out", original, "--threads", a.threads, *sets(a.model))
     scene = os.path.join(out, "fused.toml")
     base = os.path.dirname(os.path.abspath(a.scene))
     with open(a.scene) as f:

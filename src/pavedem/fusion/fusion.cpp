@@ -177,7 +177,8 @@ void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::strin
   } timer{t0, wall_seconds_};
   const FusionSettings& s = settings;
   const double T = 1.0 / s.rate;
-  while (next_update_ <= lab + 1e-12) next_update_ += T;
+  const double tol = 0.5 * w.dt() * g.settings.speed_up;
+  while (next_update_ <= lab + tol) next_update_ += T;
   if (lab > s.end) {
     active_ = false;
     stopped_why_ = fmt::format("[fusion] end = {:g} s of lab time reached", s.end);
@@ -202,13 +203,14 @@ void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::strin
     const std::size_t k = sensors_[f];
     auto it = feed_->series.find(lab_name_[f]);
     if (it == feed_->series.end() && g.sensors.size() == 1 && feed_->series.size() == 1) it = feed_->series.begin();
-    if (it == feed_->series.end() || it->second.t.empty() || tau < it->second.t.front()) {
+    // Within half a step of the record's ends counts as in it (a record written by a run ends on a step).
+    if (it == feed_->series.end() || it->second.t.empty() || tau < it->second.t.front() - tol) {
       if (feed_->exhausted()) ++ended;
       ++skipped_;
       continue;
     }
     const LabSeries& m = it->second;
-    if (tau > m.t.back() + 1e-12) {
+    if (tau > m.t.back() + tol) {
       if (feed_->exhausted()) ++ended;
       ++skipped_;
       continue;
@@ -260,7 +262,7 @@ void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::strin
   }
   ++updates_;
   if (s.correct != FusionSettings::Correct::All || where.empty()) return;
-  // The Shepard spread: every other particle takes the inverse-distance weighted corrections of the sensors.
+  // The Shepard spread: every other particle takes the sensors' update, weighted by inverse distance (docs/fusion.md).
   Particles& P = w.particles;
   std::vector<std::uint8_t> is_sensor(P.size(), 0);
   for (std::int64_t id : g.sensor_ids) is_sensor[w.index_of_id(id)] = 1;

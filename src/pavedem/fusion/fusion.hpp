@@ -104,8 +104,10 @@ class SensorFusion {
   /// Opens the measurement source and pairs model sensors with lab sensors. Throws InputError (naming the file or
   /// stream) when a model sensor has no lab record, or the source cannot be read.
   void open(const GyratoryCompactor& g);
-  /// Whether an update is due at lab time `lab` (the run's lab time, from the start of loading).
-  bool due(double lab) const { return active_ && lab >= next_update_ - 1e-12; }
+  /// Whether an update is due at lab time `lab` (the run's lab time, from the start of loading), to within `tol`
+  /// (half a time step in lab time: an update and a sensor sample due at the same instant fall in the same step,
+  /// the update first).
+  bool due(double lab, double tol) const { return active_ && lab >= next_update_ - tol; }
   /// Makes the update at lab time `lab`; appends the rows of fusion.csv to `csv`.
   void update(World& w, GyratoryCompactor& g, double lab, std::string& csv);
   /// True once the source is exhausted and the settings say the run ends with it.

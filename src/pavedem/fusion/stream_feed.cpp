@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <optional>
@@ -39,8 +40,9 @@ class StreamFeed : public MeasurementFeed {
           break;
         }
         if (std::chrono::duration<double>(Clock::now() - last_note).count() >= 5.0) {
-          std::fprintf(stderr, "\n[pavedem] fusion: waiting for %s: the run is at %.6g s of lab time, the stream at "
-                       "%.6g s\n", in_->describe().c_str(), t, latest_);
+          const std::string at = std::isfinite(latest_) ? fmt::format("at {:.6g} s", latest_) : "without a row yet";
+          std::fprintf(stderr, "\n[pavedem] fusion: waiting for %s: the run is at %.6g s of lab time, the stream %s\n",
+                       in_->describe().c_str(), t, at.c_str());
           last_note = Clock::now();
         }
       }
@@ -49,6 +51,7 @@ class StreamFeed : public MeasurementFeed {
     waited_s_ += std::chrono::duration<double>(Clock::now() - began).count();
     lag_ = latest_ > t ? latest_ - t : 0.0;
     max_lag_ = std::max(max_lag_, lag_);
+    if (first_lag_ < 0.0) first_lag_ = lag_;
   }
 
   bool exhausted() const override { return closed_; }
@@ -67,6 +70,7 @@ class StreamFeed : public MeasurementFeed {
     j["rows_used"] = rows_;
     j["rows_malformed"] = bad_;
     j["rows_out_of_order"] = out_of_order_;
+    j["lag_first_s"] = std::max(first_lag_, 0.0);
     j["lag_final_s"] = lag_;
     j["lag_max_s"] = max_lag_;
     j["waited_s"] = waited_s_;
@@ -174,6 +178,7 @@ class StreamFeed : public MeasurementFeed {
   std::string why_closed_;
   std::uint64_t rows_ = 0, bad_ = 0, out_of_order_ = 0;
   double latest_ = -std::numeric_limits<double>::infinity(), lag_ = 0.0, max_lag_ = 0.0, waited_s_ = 0.0;
+  double first_lag_ = -1.0;  // at the first update
 };
 
 }  // namespace

@@ -97,6 +97,17 @@ bool gyration_timing(Table& gyr, double& cycle, double& t0) {
   return true;
 }
 
+/// The samples of `s` within [t0, t1].
+analysis::SensorSeries within(const analysis::SensorSeries& s, double t0, double t1) {
+  analysis::SensorSeries out;
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    if (s.t[k] < t0 || s.t[k] > t1) continue;
+    out.t.push_back(s.t[k]);
+    for (int a = 0; a < 3; ++a) out.angle[a].push_back(s.angle[a][k]);
+  }
+  return out;
+}
+
 fusion::LabSeries as_lab_series(const analysis::SensorSeries& s, double shift) {
   fusion::LabSeries l;
   for (double t : s.t) l.t.push_back(t - shift);
@@ -185,18 +196,25 @@ void compare_fusion(const AnalyzeOptions& o, const analysis::StressCalibration* 
     for (double& t : m.t) t -= offset;
     const fusion::LabSeries ml = as_lab_series(mi->second, offset);
     const analysis::SensorSummary sm = analysis::summarise_sensor(name, m.t, m.angle, cycle, t0);
-    const analysis::SensorSummary sf = analysis::summarise_sensor(name, fused[name].t, fused[name].angle, cycle, t0);
+    // The models over the measurement's span only: after it ends, fusion stops and the comparison would mix fused
+    // and unfused cycles.
+    if (m.t.empty()) continue;
+    const double lo = m.t.front() - 1e-9, hi = m.t.back() + 1e-9;
+    const analysis::SensorSeries fs = within(fused[name], lo, hi);
+    const analysis::SensorSummary sf = analysis::summarise_sensor(name, fs.t, fs.angle, cycle, t0);
     json e;
     e["lab_sensor"] = mi->first;
     e["measured"] = fit_json(sm);
     e["fused"] = fit_json(sf);
-    e["rms_angle_error_deg"]["fused"] = number_or_null(rms_angle_error(fused[name], ml));
+    e["rms_angle_error_deg"]["fused"] = number_or_null(rms_angle_error(fs, ml));
+    e["measured_span_s"] = {m.t.front(), m.t.back()};
     std::optional<analysis::SensorSummary> so;
     if (original.count(name)) {
-      so = analysis::summarise_sensor(name, original[name].t, original[name].angle, bcycle, bt0);
+      const analysis::SensorSeries os = within(original[name], lo, hi);
+      so = analysis::summarise_sensor(name, os.t, os.angle, bcycle, bt0);
       e["original"] = fit_json(*so);
-      e["rms_angle_error_deg"]["original"] = number_or_null(rms_angle_error(original[name], ml));
-      const double a = rms_angle_error(fused[name], ml), b = rms_angle_error(original[name], ml);
+      e["rms_angle_error_deg"]["original"] = number_or_null(rms_angle_error(os, ml));
+      const double a = rms_angle_error(fs, ml), b = rms_angle_error(os, ml);
       e["rms_error_fused_over_original"] = number_or_null(a / b);
       e["transition_cycle_error"] = {{"fused", sf.transition_cycle - sm.transition_cycle},
                                      {"original", so->transition_cycle - sm.transition_cycle}};

@@ -64,7 +64,7 @@ GyratoryRecorder::GyratoryRecorder(const GyratoryCompactor& g, const std::string
 int GyratoryRecorder::after_step(World& w, GyratoryCompactor& g, fusion::SensorFusion* fusion) {
   const int n = g.after_step(w);
   const double t = w.time(), dt = w.dt();
-  if (g.recording() && fusion && fusion->due(g.lab_time(t))) {
+  if (g.recording() && fusion && fusion->due(g.lab_time(t), 0.5 * dt * g.settings.speed_up)) {
     std::string rows;
     fusion->update(w, g, g.lab_time(t), rows);
     if (!rows.empty()) fusion_.write(rows);
