@@ -31,6 +31,15 @@ def num(v):
         return math.nan
 
 
+def group(rows, key):
+    """Rows by key(row) (a column name or a function), in first-seen order of the keys."""
+    get = key if callable(key) else (lambda r: r[key])
+    by = {}
+    for r in rows:
+        by.setdefault(get(r), []).append(r)
+    return by
+
+
 def save(fig, out, name, made):
     fig.tight_layout()
     fig.savefig(os.path.join(out, name), dpi=110)
@@ -68,9 +77,8 @@ def main():
     # Layer density profiles.
     layers = read_csv(os.path.join(run, "layers.csv")) if run else []
     if layers:
-        by = {}
-        for r in layers:
-            by.setdefault(int(num(r["gyration"])), []).append((num(r["z_mid_mm"]), num(r["packing_fraction"])))
+        by = {g: [(num(r["z_mid_mm"]), num(r["packing_fraction"])) for r in rs]
+              for g, rs in group(layers, lambda r: int(num(r["gyration"]))).items()}
         fig, ax = plt.subplots(figsize=(5.0, 5.0))
         for g in sorted(by):
             pts = sorted(by[g])
@@ -87,9 +95,7 @@ def main():
     rr = read_csv(os.path.join(out, "relative_rotation.csv"))
     sensors = analysis.get("sensors", {})
     if rr:
-        by = {}
-        for r in rr:
-            by.setdefault(r["sensor"], []).append(r)
+        by = group(rr, "sensor")
         for kind, col, ylabel, name in (("rr", "rr_deg", "relative rotation (deg)", "relative_rotation.png"),
                                          ("pct", "percent_rr", "percent relative rotation (%)",
                                           "percent_relative_rotation.png")):
@@ -118,9 +124,7 @@ def main():
     # Contact stress on the sensor particles (seed 001 Fig. 10), from the run's sensors.csv.
     srows = read_csv(os.path.join(run, "sensors.csv")) if run else []
     if srows and "stress_x_kpa" in srows[0]:
-        by = {}
-        for r in srows:
-            by.setdefault(r["sensor"], []).append(r)
+        by = group(srows, "sensor")
         fig, axes = plt.subplots(len(by), 1, figsize=(6.4, 2.4 * len(by) + 0.6), sharex=True, squeeze=False)
         for ax, (name, rows) in zip(axes[:, 0], sorted(by.items())):
             step = max(1, len(rows) // 4000)
@@ -159,9 +163,7 @@ def main():
     # Contact force PDF and directional force.
     pdf = read_csv(os.path.join(out, "force_pdf.csv"))
     if pdf:
-        by = {}
-        for r in pdf:
-            by.setdefault(r["network"], []).append(r)
+        by = group(pdf, "network")
         fig, ax = plt.subplots(figsize=(6.0, 4.2))
         for s, rows in sorted(by.items()):
             x = [0.5 * (num(r["bin_lo"]) + num(r["bin_hi"])) for r in rows]
@@ -176,9 +178,7 @@ def main():
         captions["force_pdf.png"] = "PDF of the normal contact force over its mean."
     dirs = read_csv(os.path.join(out, "directional_force.csv"))
     if dirs:
-        by = {}
-        for r in dirs:
-            by.setdefault(r["network"], []).append(r)
+        by = group(dirs, "network")
         keys = sorted(by)
         fig = plt.figure(figsize=(4.2 * len(keys), 4.2))
         for k, s in enumerate(keys):
@@ -203,9 +203,7 @@ def main():
     comp = read_csv(os.path.join(run, "fusion_comparison.csv")) if run else []
     fusion_rows = read_csv(os.path.join(run, "fusion.csv")) if run else []
     if comp:
-        by = {}
-        for r in comp:
-            by.setdefault(r["sensor"], []).append(r)
+        by = group(comp, "sensor")
         for kind, col, label in (("relative_rotation", "rr_{}_deg", "relative rotation (deg)"),
                                  ("percent_rr", "percent_rr_{}", "percent relative rotation (%)")):
             fig, axes = plt.subplots(1, len(by), figsize=(5.2 * len(by), 3.8), squeeze=False)
@@ -226,9 +224,7 @@ def main():
                                                     "10-11).")
         captions["fusion_percent_rr.png"] = "Percent relative rotation of the same (seed 000 Fig. 14)."
     if fusion_rows:
-        by = {}
-        for r in fusion_rows:
-            by.setdefault((r["sensor"], r["axis"]), []).append(r)
+        by = group(fusion_rows, lambda r: (r["sensor"], r["axis"]))
         names = sorted({k[0] for k in by})
         fig, axes = plt.subplots(len(names), 3, figsize=(14, 3.0 * len(names)), squeeze=False)
         for i, name in enumerate(names):
