@@ -326,6 +326,29 @@ def test_live_stream_from_a_named_pipe_that_closes_early_can_end_the_run():
     assert "no measurement after" in s["stopped"] and s["stream"].startswith("named pipe"), s
 
 
+def test_a_run_waiting_for_a_silent_stream_stops_on_ctrl_c():
+    fifo = os.path.join(TMP, "silent")
+    os.mkfifo(fifo)
+    scene = write("silent.toml", MODEL + FUSION.replace('lab_file = "lab.csv"\n', ""))
+    out = os.path.join(TMP, "silent_run")
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    p = subprocess.Popen([PAVEDEM, "run", scene, "--out", out, "--threads", "1", "--sensor-stream", fifo],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env)
+    # Settling needs no rows; the first update (the start of loading) waits for them. Wait for its 5 s note.
+    t0 = time.time()
+    err = b""
+    os.set_blocking(p.stderr.fileno(), False)
+    while b"waiting for named pipe" not in err:
+        assert time.time() - t0 < 120 and p.poll() is None, err
+        time.sleep(0.2)
+        err += p.stderr.read() or b""
+    p.send_signal(signal.SIGINT)
+    t1 = time.time()
+    p.wait(timeout=30)
+    assert p.returncode == 4 and time.time() - t1 < 5, p.returncode
+    assert os.path.exists(os.path.join(out, "checkpoint.bin"))
+
+
 def test_live_stream_over_tcp_on_the_loopback():
     with socket.socket() as probe:  # a free port
         probe.bind(("127.0.0.1", 0))
