@@ -236,10 +236,8 @@ void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::strin
     RotationKalman& kf = kf_[f];
     kf.predict_from(model);
     const Vec6 fused = kf.update(z);
-    Vec6 d = fused - model;
-    if (!s.correct_omega) d.tail<3>().setZero();
     g.set_sensor_rotation(w, k, fused.head<3>(), s.correct_omega ? Vec3(fused.tail<3>()) : om);
-    max_correction_deg_ = std::max(max_correction_deg_, d.head<3>().cwiseAbs().maxCoeff());
+    max_correction_deg_ = std::max(max_correction_deg_, (fused - model).head<3>().cwiseAbs().maxCoeff());
     const char* axis[3] = {"x", "y", "z"};
     for (int c = 0; c < 3; ++c)
       fmt::format_to(std::back_inserter(csv), "{:.9g},{},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.9g},{:.9g},{:.9g},{:.9g}\n", lab,
@@ -264,40 +262,42 @@ void SensorFusion::update(World& w, GyratoryCompactor& g, double lab, std::strin
   if (s.correct != FusionSettings::Correct::All || where.empty()) return;
   // The Shepard spread: every other particle takes the sensors' update, weighted by inverse distance (docs/fusion.md).
   Particles& P = w.particles;
-  std::vector<std::uint8_t> is_sensor(P.size(), 0);
-  for (std::int64_t id : g.sensor_ids) is_sensor[w.index_of_id(id)] = 1;
   const auto n = static_cast<std::ptrdiff_t>(P.size());
   const double s_up = g.settings.speed_up, rad = kPi / 180.0;
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t pi = 0; pi < n; ++pi) {
-    const auto p = static_cast<std::size_t>(pi);
-    if (is_sensor[p]) continue;
-    const std::vector<double> wt = shepard_weights(where, P.x[p], s.shepard_power, s.cutoff);
-    if (spread_measurement) {
-      // The particle as a sensor of its own: its state in the sensors' convention, the interpolated measurement
-      // and gain, the same update.
-      double sum = 0.0;
-      Vec6 zp = Vec6::Zero();
-      Mat6 Kp = Mat6::Zero();
-      for (std::size_t k = 0; k < wt.size(); ++k) zp += wt[k] * measured[k], Kp += wt[k] * gain[k], sum += wt[k];
-      if (sum == 0.0) continue;
-      const auto id = static_cast<std::size_t>(P.id[p]);
-      const Vec3 a = accumulated_angles(q0_[id], P.q[p], last_[id]);
-      Vec6 x;
-      x << a / rad, (P.q[p].conjugate() * P.omega[p]) / (rad * s_up);
-      const Vec6 xf = x + Kp * (zp - x);
-      last_[id] = xf.head<3>() * rad;
-      P.q[p] = orientation_from_angles(q0_[id], last_[id]);
-      if (s.correct_omega) P.omega[p] = P.q[p] * (xf.tail<3>() * (rad * s_up));
-      continue;
+#pragma omp parallel
+  {
+    std::vector<double> wt(where.size());  // one buffer per thread, none per particle
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t pi = 0; pi < n; ++pi) {
+      const auto p = static_cast<std::size_t>(pi);
+      if (std::find(g.sensor_ids.begin(), g.sensor_ids.end(), P.id[p]) != g.sensor_ids.end()) continue;
+      shepard_weights(where, P.x[p], s.shepard_power, s.cutoff, wt.data());
+      if (spread_measurement) {
+        // The particle as a sensor of its own: its state in the sensors' convention, the interpolated measurement
+        // and gain, the same update.
+        double sum = 0.0;
+        Vec6 zp = Vec6::Zero();
+        Mat6 Kp = Mat6::Zero();
+        for (std::size_t k = 0; k < wt.size(); ++k) zp += wt[k] * measured[k], Kp += wt[k] * gain[k], sum += wt[k];
+        if (sum == 0.0) continue;
+        const auto id = static_cast<std::size_t>(P.id[p]);
+        const Vec3 a = accumulated_angles(q0_[id], P.q[p], last_[id]);
+        Vec6 x;
+        x << a / rad, (P.q[p].conjugate() * P.omega[p]) / (rad * s_up);
+        const Vec6 xf = x + Kp * (zp - x);
+        last_[id] = xf.head<3>() * rad;
+        P.q[p] = orientation_from_angles(q0_[id], last_[id]);
+        if (s.correct_omega) P.omega[p] = P.q[p] * (xf.tail<3>() * (rad * s_up));
+        continue;
+      }
+      Vec6 d = Vec6::Zero();
+      for (std::size_t k = 0; k < wt.size(); ++k) d += wt[k] * correction[k];
+      if (d.isZero(0.0)) continue;
+      // Turned as the sensors were, in the world frame (weighted rotation vectors: exact to first order in the
+      // corrections, which one update keeps small), and their angular velocity changes added.
+      P.q[p] = (small_rotation(d.head<3>()) * P.q[p]).normalized();
+      if (s.correct_omega) P.omega[p] += d.tail<3>();
     }
-    Vec6 d = Vec6::Zero();
-    for (std::size_t k = 0; k < wt.size(); ++k) d += wt[k] * correction[k];
-    if (d.isZero(0.0)) continue;
-    // Turned as the sensors were, in the world frame (weighted rotation vectors: exact to first order in the
-    // corrections, which one update keeps small), and their angular velocity changes added.
-    P.q[p] = (small_rotation(d.head<3>()) * P.q[p]).normalized();
-    if (s.correct_omega) P.omega[p] += d.tail<3>();
   }
 }
 

@@ -43,23 +43,29 @@ const Vec6& RotationKalman::update(const Vec6& z) {
   return x_;
 }
 
-std::vector<double> shepard_weights(const std::vector<Vec3>& sources, const Vec3& point, double power,
-                                    double cutoff) {
-  std::vector<double> w(sources.size(), 0.0);
+void shepard_weights(const std::vector<Vec3>& sources, const Vec3& point, double power, double cutoff, double* w) {
+  const std::size_t n = sources.size();
+  std::fill(w, w + n, 0.0);
   double sum = 0.0;
-  for (std::size_t s = 0; s < sources.size(); ++s) {
+  for (std::size_t s = 0; s < n; ++s) {
     const double d = (sources[s] - point).norm();
     if (cutoff > 0.0 && d > cutoff) continue;
     if (d == 0.0) {
-      std::fill(w.begin(), w.end(), 0.0);
+      std::fill(w, w + n, 0.0);
       w[s] = 1.0;
-      return w;
+      return;
     }
     w[s] = std::pow(d, -power);
     sum += w[s];
   }
   if (sum > 0.0)
-    for (double& x : w) x /= sum;
+    for (std::size_t s = 0; s < n; ++s) w[s] /= sum;
+}
+
+std::vector<double> shepard_weights(const std::vector<Vec3>& sources, const Vec3& point, double power,
+                                    double cutoff) {
+  std::vector<double> w(sources.size());
+  shepard_weights(sources, point, power, cutoff, w.data());
   return w;
 }
 

@@ -51,6 +51,8 @@ class RotationKalman {
 /// `cutoff` (none: all); a point on a source takes that source alone. All zero when no source is within reach.
 std::vector<double> shepard_weights(const std::vector<Vec3>& sources, const Vec3& point, double power,
                                     double cutoff = 0.0);
+/// The same into `w` (sources.size() values), without allocating: for loops over many points.
+void shepard_weights(const std::vector<Vec3>& sources, const Vec3& point, double power, double cutoff, double* w);
 
 /// The Shepard interpolation of per-source values (for example innovations) at `point`.
 Vec6 shepard_spread(const std::vector<Vec3>& sources, const std::vector<Vec6>& values, const Vec3& point,
