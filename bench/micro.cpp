@@ -219,13 +219,13 @@ void BM_PairBatch_HertzMindlin(benchmark::State& st) {
   std::vector<std::uint32_t> ci(cs.i), cj(cs.j);
   std::vector<double> hist(cs.history);
   std::vector<Vec3> force(m), ti(m), tj(m);
-  std::vector<double> fn(m), kn(m), cn(m), en(m);
+  std::vector<double> fn(m), en(m);  // no stiffness or damping: compute_forces() asks for none on particle pairs
   std::vector<std::uint8_t> active(cs.active);
   const Particles& P = w.particles;
   PairBatch b{.x = P.x.data(), .v = P.v.data(), .omega = P.omega.data(), .radius = P.radius.data(),
               .mass = P.mass.data(), .i = ci.data(), .j = cj.data(), .history = hist.data(), .stride = cs.stride,
               .force = force.data(), .torque_i = ti.data(), .torque_j = tj.data(), .normal_force = fn.data(),
-              .stiffness = kn.data(), .damping = cn.data(), .energy = en.data(), .active = active.data(),
+              .stiffness = nullptr, .damping = nullptr, .energy = en.data(), .active = active.data(),
               .dt = w.dt()};
   const ContactLaw& law = *w.interactions.laws().at(0);
   for (auto _ : st) {

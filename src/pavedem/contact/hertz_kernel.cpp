@@ -16,7 +16,8 @@ struct HertzConstants {
 };
 
 /// The loop body; kStride > 0 fixes the history stride at compile time (the usual 3), 0 takes it from the batch.
-template <long kStride>
+/// kLoads: the batch wants stiffness and damping (PairBatch::stiffness not null).
+template <long kStride, bool kLoads>
 [[gnu::always_inline]] inline void hertz_pairs_body(const PairBatch& b, std::size_t begin, std::size_t end,
                                                     const HertzConstants& k) {
   const double* __restrict X = b.x->data();
@@ -145,8 +146,10 @@ template <long kStride>
       TJ[3 * c + 1] = lj * cy;
       TJ[3 * c + 2] = lj * cz;
       FN[c] = fn;
-      SN[c] = in ? sn : 0.0;
-      CN[c] = in ? cn : 0.0;
+      if constexpr (kLoads) {
+        SN[c] = in ? sn : 0.0;
+        CN[c] = in ? cn : 0.0;
+      }
       EN[c] = in ? 0.4 * fe * ov + 0.5 * st * (hx * hx + hy * hy + hz * hz) : 0.0;
       A[c] = static_cast<std::uint8_t>(in);
     }
@@ -154,11 +157,17 @@ template <long kStride>
 }
 
 PAVEDEM_CLONES void hertz_pairs_stride3(const PairBatch& b, std::size_t begin, std::size_t end, HertzConstants k) {
-  hertz_pairs_body<3>(b, begin, end, k);
+  if (b.stiffness)
+    hertz_pairs_body<3, true>(b, begin, end, k);
+  else
+    hertz_pairs_body<3, false>(b, begin, end, k);
 }
 
 PAVEDEM_CLONES void hertz_pairs_any(const PairBatch& b, std::size_t begin, std::size_t end, HertzConstants k) {
-  hertz_pairs_body<0>(b, begin, end, k);
+  if (b.stiffness)
+    hertz_pairs_body<0, true>(b, begin, end, k);
+  else
+    hertz_pairs_body<0, false>(b, begin, end, k);
 }
 
 }  // namespace

@@ -55,8 +55,8 @@ struct PairBatch {
   Vec3* torque_i;
   Vec3* torque_j;
   double* normal_force;
-  double* stiffness;
-  double* damping;
+  double* stiffness;  ///< may be null: not wanted (particle pairs: only wall contacts feed the servos)
+  double* damping;    ///< null with `stiffness`
   double* energy;
   std::uint8_t* active;
   double dt;

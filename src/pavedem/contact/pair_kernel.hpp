@@ -25,7 +25,8 @@ inline void pair_loop(const PairBatch& b, std::size_t begin, std::size_t end, do
         b.force[k].setZero();
         b.torque_i[k].setZero();
         b.torque_j[k].setZero();
-        b.normal_force[k] = b.stiffness[k] = b.damping[k] = b.energy[k] = 0.0;
+        b.normal_force[k] = b.energy[k] = 0.0;
+        if (b.stiffness) b.stiffness[k] = b.damping[k] = 0.0;
         b.active[k] = 0;
       }
       continue;
@@ -47,8 +48,10 @@ inline void pair_loop(const PairBatch& b, std::size_t begin, std::size_t end, do
     b.torque_i[k] = li * arm_f + res.torque;
     b.torque_j[k] = lj * arm_f - res.torque;
     b.normal_force[k] = res.normal_force;
-    b.stiffness[k] = res.stiffness;
-    b.damping[k] = res.damping;
+    if (b.stiffness) {
+      b.stiffness[k] = res.stiffness;
+      b.damping[k] = res.damping;
+    }
     b.energy[k] = res.energy;
     b.active[k] = res.active ? 1 : 2;
   }

@@ -92,8 +92,8 @@ void ContactSet::adopt(const std::vector<PairKey>& keys) {
   torque_i.assign(n, Vec3::Zero());
   torque_j.assign(n, Vec3::Zero());
   normal_force.assign(n, 0.0);
-  stiffness.assign(n, 0.0);
-  damping.assign(n, 0.0);
+  stiffness.assign(loads ? n : 0, 0.0);
+  damping.assign(loads ? n : 0, 0.0);
   energy.assign(n, 0.0);
 }
 

@@ -44,13 +44,14 @@ struct ContactSet {
   std::vector<std::int16_t> law;   ///< index into InteractionTable::laws()
   std::vector<double> history;     ///< `stride` doubles per contact
   int stride = 0;
+  bool loads = true;  ///< keep stiffness and damping (wall contacts: the servos' gains); particle pairs do not
   // Results of the current step.
   std::vector<Vec3> force;      ///< on i, N
   std::vector<Vec3> torque_i;   ///< on i about its centre, N m
   std::vector<Vec3> torque_j;   ///< on j about its centre (wall: about the wall's point), N m
   std::vector<double> normal_force;  ///< N, > 0 compressive
-  std::vector<double> stiffness;     ///< N/m
-  std::vector<double> damping;       ///< N s/m
+  std::vector<double> stiffness;     ///< N/m; empty unless `loads`
+  std::vector<double> damping;       ///< N s/m; empty unless `loads`
   std::vector<double> energy;        ///< J
   std::vector<std::uint8_t> active;  ///< 0 clean, 1 carrying load, 2 evaluated without load (see PairBatch)
 

@@ -92,6 +92,7 @@ void World::initialize(double dt) {
   prepare_laws();
   const int stride = interactions.max_history();
   pp_.stride = stride;
+  pp_.loads = false;  // particle pairs feed no servo
   pw_.stride = stride;
   {
     double rs = 0.0;
@@ -276,7 +277,7 @@ void World::compute_forces(bool kick) {
   const PairBatch batch{P.x.data(),         P.v.data(),          P.omega.data(),    P.radius.data(),
                         P.mass.data(),      pp_.i.data(),        pp_.j.data(),      pp_.history.data(),
                         pp_.stride,         pp_.force.data(),    pp_.torque_i.data(), pp_.torque_j.data(),
-                        pp_.normal_force.data(), pp_.stiffness.data(), pp_.damping.data(), pp_.energy.data(),
+                        pp_.normal_force.data(), nullptr,        nullptr,           pp_.energy.data(),
                         pp_.active.data(),  dt};
 #pragma omp parallel if (n > kParallelMin)
   {

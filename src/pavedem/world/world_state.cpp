@@ -36,8 +36,8 @@ void restore_contacts(BinaryReader& in, ContactSet& c, std::size_t n_first, std:
   c.torque_i.assign(n, Vec3::Zero());
   c.torque_j.assign(n, Vec3::Zero());
   c.normal_force.assign(n, 0.0);
-  c.stiffness.assign(n, 0.0);
-  c.damping.assign(n, 0.0);
+  c.stiffness.assign(c.loads ? n : 0, 0.0);
+  c.damping.assign(c.loads ? n : 0, 0.0);
   c.energy.assign(n, 0.0);
 }
 }  // namespace
@@ -163,6 +163,7 @@ void World::restore_state(BinaryReader& in) {
   prepare_laws();  // as initialize() does: derived films and reaches are not in the image
   const int nlaws = static_cast<int>(interactions.laws().size());
   pp_.stride = pw_.stride = interactions.max_history();
+  pp_.loads = false;  // as initialize()
   restore_contacts(in, pp_, m, m, nlaws);
   restore_contacts(in, pw_, m, walls.size(), nlaws);
   build_adjacency();
