@@ -44,7 +44,9 @@ struct ContactSet {
   std::vector<std::int16_t> law;   ///< index into InteractionTable::laws()
   std::vector<double> history;     ///< `stride` doubles per contact
   int stride = 0;
-  bool loads = true;  ///< keep stiffness and damping (wall contacts: the servos' gains); particle pairs do not
+  /// Whether stiffness and damping are kept: wall contacts need them (the servos' gains), particle pairs do not.
+  explicit ContactSet(bool keep_loads = true) : loads(keep_loads) {}
+  const bool loads;
   // Results of the current step.
   std::vector<Vec3> force;      ///< on i, N
   std::vector<Vec3> torque_i;   ///< on i about its centre, N m

@@ -92,7 +92,6 @@ void World::initialize(double dt) {
   prepare_laws();
   const int stride = interactions.max_history();
   pp_.stride = stride;
-  pp_.loads = false;  // particle pairs feed no servo
   pw_.stride = stride;
   {
     double rs = 0.0;
@@ -277,7 +276,8 @@ void World::compute_forces(bool kick) {
   const PairBatch batch{P.x.data(),         P.v.data(),          P.omega.data(),    P.radius.data(),
                         P.mass.data(),      pp_.i.data(),        pp_.j.data(),      pp_.history.data(),
                         pp_.stride,         pp_.force.data(),    pp_.torque_i.data(), pp_.torque_j.data(),
-                        pp_.normal_force.data(), nullptr,        nullptr,           pp_.energy.data(),
+                        pp_.normal_force.data(), pp_.loads ? pp_.stiffness.data() : nullptr,
+                        pp_.loads ? pp_.damping.data() : nullptr, pp_.energy.data(),
                         pp_.active.data(),  dt};
 #pragma omp parallel if (n > kParallelMin)
   {

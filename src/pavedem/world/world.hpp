@@ -116,7 +116,7 @@ class World {
   std::vector<std::uint32_t> index_of_id_;
   NeighborSearch search_;
   std::vector<PairKey> keys_;
-  ContactSet pp_, pw_;
+  ContactSet pp_{false}, pw_;  // particle pairs feed no servo: no stiffness or damping kept
   // Per particle, the particle contacts it takes part in: entry 2k (as i) or 2k+1 (as j), in contact order.
   std::vector<std::uint32_t> adj_start_, adj_;
   std::vector<std::uint32_t> wall_start_;  // per particle, its range in pw_ (sorted by particle)

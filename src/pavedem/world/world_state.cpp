@@ -163,7 +163,6 @@ void World::restore_state(BinaryReader& in) {
   prepare_laws();  // as initialize() does: derived films and reaches are not in the image
   const int nlaws = static_cast<int>(interactions.laws().size());
   pp_.stride = pw_.stride = interactions.max_history();
-  pp_.loads = false;  // as initialize()
   restore_contacts(in, pp_, m, m, nlaws);
   restore_contacts(in, pw_, m, walls.size(), nlaws);
   build_adjacency();
