@@ -13,7 +13,9 @@
 #include "law_util.hpp"
 #include "pavedem/contact/binder_film.hpp"
 #include "pavedem/contact/rolling.hpp"
+#include "pavedem/contact/hertz_mindlin.hpp"
 #include "pavedem/io/scene.hpp"
+#include "pavedem/scenario/fill.hpp"
 #include "util.hpp"
 
 using namespace pavedem;
@@ -299,7 +301,7 @@ TEST(Rolling, TorqueCapHoldsAndEpsdIsElasticBelowIt) {
 
 TEST(Rolling, TorqueActsOnBothParticlesOppositelyAndOnAWallContact) {
   // Frictionless, so the only torque is the rolling one: i gets -M_max w_r / |w_r|, j the opposite. The base law
-  // is hertz_mindlin, whose vector kernel must not be used with rolling resistance (it knows no torque).
+  // is hertz_mindlin, so the pair goes through the Hertz family's vector kernel with its rolling pass.
   World w;
   const double R = 5e-3, rho = 1e9;
   add_material(w, "stone", rho, 1e7, 0.25);
@@ -377,4 +379,138 @@ TEST(ContactLaws, MirroredHistoryContinuesTheContactSeenFromJ) {
     }
     EXPECT_GT(miss, 1e-3) << law->name();
   }
+}
+
+namespace {
+
+/// A mixture poured into a box and left to settle: two materials, three Hertz-Mindlin laws of one family, stone
+/// against stone with epsd rolling resistance, ball against ball with the constant model, stone against ball without.
+World mixed_bed() {
+  World w;
+  add_material(w, "stone", 2650, 5e7, 0.25);
+  add_material(w, "ball", 2150, 2e7, 0.35);
+  const Material& s = w.materials[0];
+  const Material& b = w.materials[1];
+  w.interactions.set(0, 0, std::make_unique<RollingResistance>(std::make_unique<HertzMindlinLaw>(s, s, 0.3, 0.5),
+                                                               RollingResistance::Params{0.3, RollingModel::Epsd, 2e-6}));
+  w.interactions.set(0, 1, std::make_unique<HertzMindlinLaw>(s, b, 0.2, 0.4));
+  w.interactions.set(1, 1, std::make_unique<RollingResistance>(std::make_unique<HertzMindlinLaw>(b, b, 0.2, 0.3),
+                                                               RollingResistance::Params{0.2, RollingModel::Constant, 0.0}));
+  const double L = 0.03;
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ()));
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX()));
+  w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX()));
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY()));
+  w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY()));
+  Rng rng(17);
+  FillRegion box;
+  box.max = Vec3(L, L, 0.03);
+  std::vector<double> r;
+  for (int k = 0; k < 1200; ++k) r.push_back(k % 3 == 0 ? 0.0018 : 0.0009);
+  const auto x = random_fill(box, r, {}, {}, rng);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    w.particles.add_sphere(x[k], r[k], k % 3 == 0 ? 2650 : 2150, k % 3 == 0 ? 0 : 1,
+                           Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.3),
+                           Vec3(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)));
+  w.initialize(0.2 * w.critical_time_step());
+  for (int k = 0; k < 5000; ++k) w.step();
+  return w;
+}
+
+/// One evaluation of a bed's particle pairs into fresh arrays (the bed's own are left as they are).
+struct PairOut {
+  std::vector<double> h, fn, en;
+  std::vector<Vec3> f, ti, tj;
+  std::vector<std::uint8_t> act;
+  PairBatch batch(const World& w) {
+    const ContactSet& c = w.particle_contacts();
+    const std::size_t n = c.size();
+    h = c.history;
+    act = c.active;
+    fn.assign(n, 0.0), en.assign(n, 0.0);
+    f.assign(n, Vec3::Zero()), ti.assign(n, Vec3::Zero()), tj.assign(n, Vec3::Zero());
+    const Particles& P = w.particles;
+    return PairBatch{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), c.i.data(), c.j.data(),
+                     h.data(),   c.stride,   f.data(),       ti.data(),       tj.data(),     fn.data(),  nullptr,
+                     nullptr,    en.data(),  act.data(),     w.dt()};
+  }
+};
+
+}  // namespace
+
+TEST(Rolling, HertzFamilyKernelMatchesTheScalarLawsOnAMixture) {
+  // The Hertz family's vector kernel (contact/hertz_kernel.cpp) over a whole mixed run of contacts, gathering each
+  // contact's constants, against each law's generic loop over compute() (RollingResistance's and Hertz-Mindlin's
+  // scalar twins) one contact at a time: the same forces, torques, springs and energies to round-off; and against
+  // each law's own pair_batch() (the same kernel with one law's row), exactly.
+  const World w = mixed_bed();
+  const ContactSet& c = w.particle_contacts();
+  const auto& laws = w.interactions.laws();
+  const std::size_t n = c.size();
+  std::vector<double> rows(laws.size() * kFamilyRow);
+  const PairFamily* family = nullptr;
+  for (std::size_t l = 0; l < laws.size(); ++l) {
+    const PairFamily* f = laws[l]->pair_family(rows.data() + kFamilyRow * l);
+    ASSERT_NE(f, nullptr) << laws[l]->name();
+    if (family) {
+      ASSERT_EQ(f, family);
+    }
+    family = f;
+  }
+  PairOut vec, one, ref;
+  family->kernel(vec.batch(w), 0, n, c.law.data(), rows.data(), static_cast<int>(laws.size()));
+  const PairBatch bo = one.batch(w), br = ref.batch(w);
+  std::size_t switches = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const ContactLaw& law = *laws[c.law[k]];
+    law.pair_batch(bo, k, k + 1);
+    if (const auto* r = dynamic_cast<const RollingResistance*>(&law))
+      r->scalar_pair_batch(br, k, k + 1);
+    else
+      static_cast<const HertzMindlinLaw&>(law).scalar_pair_batch(br, k, k + 1);
+    if (k && c.law[k] != c.law[k - 1]) ++switches;
+  }
+  EXPECT_GT(switches, n / 10) << "the laws should alternate along the list";
+  std::size_t loaded[3] = {0, 0, 0}, rolling = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    // Exactly the per-law kernel.
+    ASSERT_EQ(vec.f[k], one.f[k]) << k;
+    ASSERT_EQ(vec.ti[k], one.ti[k]) << k;
+    ASSERT_EQ(vec.tj[k], one.tj[k]) << k;
+    ASSERT_EQ(vec.en[k], one.en[k]) << k;
+    for (int d = 0; d < c.stride; ++d) ASSERT_EQ(vec.h[c.stride * k + d], one.h[c.stride * k + d]) << k;
+    // The scalar laws to round-off.
+    ASSERT_EQ(vec.act[k] == 1, ref.act[k] == 1) << k;
+    if (ref.act[k] != 1) {
+      ASSERT_EQ(vec.f[k], Vec3::Zero());
+      ASSERT_EQ(vec.ti[k], Vec3::Zero());
+      continue;
+    }
+    ++loaded[c.law[k]];
+    const double R = w.particles.radius[c.i[k]];
+    const double scale = ref.f[k].norm() + 1e-30, tscale = scale * R;
+    ASSERT_LT((vec.f[k] - ref.f[k]).norm(), 1e-12 * scale) << k;
+    ASSERT_LT((vec.ti[k] - ref.ti[k]).norm(), 1e-11 * tscale) << k;
+    ASSERT_LT((vec.tj[k] - ref.tj[k]).norm(), 1e-11 * tscale) << k;
+    ASSERT_NEAR(vec.fn[k], ref.fn[k], 1e-12 * scale);
+    ASSERT_NEAR(vec.en[k], ref.en[k], 1e-10 * std::abs(ref.en[k]) + 1e-30);
+    for (int d = 0; d < 3; ++d) ASSERT_NEAR(vec.h[c.stride * k + d], ref.h[c.stride * k + d], 1e-12 * 1e-3) << k;
+    // The epsd spring torque, against its cap's scale.
+    for (int d = 3; d < 6; ++d)
+      ASSERT_NEAR(vec.h[c.stride * k + d], ref.h[c.stride * k + d], 1e-11 * tscale) << k;
+    // The rolling torque t is the part of the torques that is not the force's lever arm: ti = li (n x F) + t and
+    // tj = lj (n x F) - t, with li, lj the lever arms.
+    const Vec3 d = w.particles.x[c.j[k]] - w.particles.x[c.i[k]];
+    const double rj = w.particles.radius[c.j[k]], ov = R + rj - d.norm();
+    const double li = R - 0.5 * ov, lj = rj - 0.5 * ov;
+    const Vec3 t = (lj * ref.ti[k] - li * ref.tj[k]) / (li + lj);
+    if (c.law[k] == 1) {
+      EXPECT_LT(t.norm(), 1e-12 * tscale) << "no rolling resistance between stone and ball, contact " << k;
+    } else if (t.norm() > 1e-6 * tscale) {
+      ++rolling;
+    }
+  }
+  // Every law carries load, and rolling resistance acts on many contacts.
+  for (int l = 0; l < 3; ++l) EXPECT_GT(loaded[l], 100u) << laws[l]->name();
+  EXPECT_GT(rolling, 200u);
 }

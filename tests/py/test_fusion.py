@@ -84,7 +84,10 @@ material = "stone"
 depth = 0.5
 rate = 50
 """
-TRUTH = SCENE.replace("ROLLING", 'rolling_friction = 0.3\nrolling_model = "epsd"')
+# The truth runs one gyration more, so that its record covers the model's run although the two reach full
+# pressure (lab time 0 + the ramp) at slightly different times.
+TRUTH = SCENE.replace("ROLLING", 'rolling_friction = 0.3\nrolling_model = "epsd"').replace("gyrations = 8",
+                                                                                          "gyrations = 9")
 MODEL = SCENE.replace("ROLLING", 'rolling_friction = 0.05\nrolling_model = "epsd"')
 FUSION = """
 [fusion]
@@ -190,9 +193,11 @@ def test_twin_experiment_particles_near_the_sensor_move_toward_the_truth():
         return {k: sorted(c[k] for c in per)[len(per) // 2] for k in per[0]}
 
     t, o, f = median_rr(truth()), median_rr(original()), median_rr(fused())
-    print("    median relative rotation per cycle (deg): truth", [round(t[k]) for k in sorted(t)], "original",
-          [round(o[k]) for k in sorted(t)], "fused", [round(f[k]) for k in sorted(t)])
-    assert sum(abs(f[k] - t[k]) for k in t) < 0.5 * sum(abs(o[k] - t[k]) for k in t)
+    ks = sorted(set(t) & set(o) & set(f))  # the model's cycles (the truth has one more)
+    assert len(ks) >= 7, (sorted(t), sorted(o), sorted(f))
+    print("    median relative rotation per cycle (deg): truth", [round(t[k]) for k in ks], "original",
+          [round(o[k]) for k in ks], "fused", [round(f[k]) for k in ks])
+    assert sum(abs(f[k] - t[k]) for k in ks) < 0.5 * sum(abs(o[k] - t[k]) for k in ks)
 
 
 def test_fusion_csv_and_summary():

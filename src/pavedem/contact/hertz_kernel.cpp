@@ -1,7 +1,13 @@
 // The Hertz-Mindlin particle-particle batch kernel written for the vectoriser: flat arrays, no branches, one contact
-// per SIMD lane. It computes exactly what HertzMindlinLaw::evaluate() does (tests/test_engine.cpp compares the two);
-// built for AVX-512 (x86-64-v4) and for any x86-64, chosen at run time. Both builds perform the same IEEE operations
-// in the same order on each contact, so results do not depend on which one runs.
+// per SIMD lane. It computes what HertzMindlinLaw::evaluate(), and with rolling resistance RollingResistance::
+// compute() on top of it, do (tests/test_engine.cpp and tests/test_binder_rolling.cpp compare them); built for
+// AVX-512 (x86-64-v4) and for any x86-64, chosen at run time. Both builds perform the same IEEE operations in the
+// same order on each contact, so results do not depend on which one runs.
+//
+// It is the kernel of the Hertz family (PairFamily): Hertz-Mindlin with and without rolling resistance, each law with
+// its own row of constants, so that a mixture's contacts (stone-stone with rolling resistance, stone-mastic and
+// mastic-mastic without, alternating along the (i, j) list) go through one call. A block of contacts that all share
+// one law reads its constants once; a mixed block gathers them per contact.
 #include <algorithm>
 
 #include "pavedem/contact/hertz_mindlin.hpp"
@@ -11,15 +17,31 @@ namespace pavedem {
 
 namespace {
 
-struct HertzConstants {
-  double E, G, damp, shear_ratio, mu;
+/// The row of constants (kFamilyRow doubles) of one law of the family.
+enum HertzRow : int {
+  kE = 0,        ///< E*, Pa
+  kG = 1,        ///< G*, Pa
+  kDamp = 2,     ///< c_H of the damping force c_H sqrt(S m*) v
+  kShear = 3,    ///< sqrt(S_t / S_n)
+  kMu = 4,       ///< sliding friction
+  kMuR = 5,      ///< rolling friction mu_r; 0: no rolling resistance
+  kCr = 6,       ///< epsd rolling damping C_r, N m s
+  kEpsd = 7,     ///< 1: epsd rolling model, 0: constant
 };
+static_assert(kEpsd < kFamilyRow);
 
-/// The loop body; kStride > 0 fixes the history stride at compile time (the usual 3), 0 takes it from the batch.
-/// kLoads: the batch wants stiffness and damping (PairBatch::stiffness not null).
-template <long kStride, bool kLoads>
-[[gnu::always_inline]] inline void hertz_pairs_body(const PairBatch& b, std::size_t begin, std::size_t end,
-                                                    const HertzConstants& k) {
+constexpr std::size_t kBlock = 64;
+
+/// The loop body over [begin, end). kStride > 0 fixes the history stride at compile time (the usual 3), 0 takes it
+/// from the batch. kLoads: the batch wants stiffness and damping (PairBatch::stiffness not null). kUniform: every
+/// contact uses `rows`; otherwise contact c uses rows + kFamilyRow * L[c]. kRoll: 0 no rolling resistance; 1 the
+/// constant model only (no history slots for it: the stride may be 3); 2 both models, history slots 3-5 holding the
+/// epsd spring torque. A law with mu_r = 0 gets exact zeros from the rolling pass.
+template <long kStride, bool kLoads, bool kUniform, int kRoll>
+[[gnu::always_inline]] inline void hertz_block(const PairBatch& b, std::size_t c0, std::size_t m,
+                                               const std::int16_t* __restrict L, const double* __restrict T) {
+  static_assert(kRoll == 0 || kStride == 0, "the rolling pass takes the stride from the batch");
+  constexpr bool kRolling = kRoll > 0;
   const double* __restrict X = b.x->data();
   const double* __restrict V = b.v->data();
   const double* __restrict W = b.omega->data();
@@ -38,13 +60,201 @@ template <long kStride, bool kLoads>
   std::uint8_t* __restrict A = b.active;
   const long stride = kStride > 0 ? kStride : b.stride;
   const double dt = b.dt;
-  // Two passes over blocks of kBlock contacts (loop fission): the first gathers the particles and computes the
-  // geometry and the normal force, the second the tangential spring and the stores. Each loop keeps fewer values
-  // alive than one long loop would, so the vector registers spill less; the block's intermediates stay in L1.
-  constexpr std::size_t kBlock = 64;
+  // A constant of contact c's law: read once for a uniform block, gathered otherwise.
+  double u[kFamilyRow];
+  for (int f = 0; f < kFamilyRow; ++f) u[f] = kUniform ? T[f] : 0.0;
+#define PAVEDEM_ROW(q, field) (kUniform ? u[field] : T[kFamilyRow * L[c0 + (q)] + (field)])
+  // Passes over the block (loop fission): the first gathers the particles and computes the geometry and the normal
+  // force, the second the tangential spring and the stores, the third (rolling resistance) the rolling spring. Each
+  // loop keeps fewer values alive than one long loop would, so the vector registers spill less; the block's
+  // intermediates stay in L1.
   alignas(64) double bnx[kBlock], bny[kBlock], bnz[kBlock], bvx[kBlock], bvy[kBlock], bvz[kBlock], bli[kBlock],
       blj[kBlock], bfn[kBlock], bsn[kBlock], bcn[kBlock], bfe[kBlock], bov[kBlock], bst[kBlock], bin[kBlock],
       bvn[kBlock];
+  alignas(64) double bwx[kBlock], bwy[kBlock], bwz[kBlock], bre[kBlock];
+#pragma omp simd
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::size_t c = c0 + q;
+    const int i = static_cast<int>(I[c]), j = static_cast<int>(J[c]);  // 32-bit gathers
+    const double dx = X[3 * j] - X[3 * i], dy = X[3 * j + 1] - X[3 * i + 1], dz = X[3 * j + 2] - X[3 * i + 2];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double ri = R[i], rj = R[j], rs = ri + rj;
+    const bool in = d2 < rs * rs;
+    const double dist = std::sqrt(d2), inv = 1.0 / dist;
+    const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+    const double ov = in ? rs - dist : 0.0;
+    const double li = ri - 0.5 * ov, lj = rj - 0.5 * ov;
+    // Velocity of i's contact point relative to j's: v_i + w_i x (li n) - v_j + w_j x (lj n).
+    const double ax = li * W[3 * i] + lj * W[3 * j], ay = li * W[3 * i + 1] + lj * W[3 * j + 1],
+                 az = li * W[3 * i + 2] + lj * W[3 * j + 2];
+    const double vx = V[3 * i] - V[3 * j] + (ay * nz - az * ny);
+    const double vy = V[3 * i + 1] - V[3 * j + 1] + (az * nx - ax * nz);
+    const double vz = V[3 * i + 2] - V[3 * j + 2] + (ax * ny - ay * nx);
+    const double reff = ri * rj / rs, meff = M[i] * M[j] / (M[i] + M[j]);
+    const double E = PAVEDEM_ROW(q, kE), G = PAVEDEM_ROW(q, kG), damp = PAVEDEM_ROW(q, kDamp);
+    const double a = std::sqrt(reff * ov);
+    const double sn = 2.0 * E * a, st = 8.0 * G * a;
+    const double vn = nx * vx + ny * vy + nz * vz;
+    const double fe = (4.0 / 3.0) * E * a * ov;
+    const double cn = damp * std::sqrt(sn * meff);
+    double fn = fe + cn * vn;
+    fn = fn < 0.0 ? 0.0 : fn;
+    bnx[q] = nx, bny[q] = ny, bnz[q] = nz;
+    bvx[q] = vx, bvy[q] = vy, bvz[q] = vz, bvn[q] = vn;
+    bli[q] = li, blj[q] = lj;
+    bfn[q] = fn, bsn[q] = sn, bcn[q] = cn, bfe[q] = fe, bov[q] = ov, bst[q] = st;
+    bin[q] = in ? 1.0 : 0.0;
+    if constexpr (kRolling) {
+      bwx[q] = W[3 * i] - W[3 * j], bwy[q] = W[3 * i + 1] - W[3 * j + 1], bwz[q] = W[3 * i + 2] - W[3 * j + 2];
+      bre[q] = reff;
+    }
+  }
+#pragma omp simd
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::size_t c = c0 + q;
+    const bool in = bin[q] != 0.0;
+    const double nx = bnx[q], ny = bny[q], nz = bnz[q];
+    const double vx = bvx[q], vy = bvy[q], vz = bvz[q], vn = bvn[q];
+    const double li = bli[q], lj = blj[q], sn = bsn[q], cn = bcn[q], fe = bfe[q], ov = bov[q], st = bst[q];
+    const double shear_ratio = PAVEDEM_ROW(q, kShear), mu = PAVEDEM_ROW(q, kMu);
+    double fn = bfn[q];
+    // Tangential spring: rotated into the tangent plane keeping its length, advanced, capped (tangential.hpp).
+    double hx = H[stride * c], hy = H[stride * c + 1], hz = H[stride * c + 2];
+    const double len0 = hx * hx + hy * hy + hz * hz;
+    const double hn = hx * nx + hy * ny + hz * nz;
+    hx -= hn * nx;
+    hy -= hn * ny;
+    hz -= hn * nz;
+    const double len1 = hx * hx + hy * hy + hz * hz;
+    const double sc = ((len0 > 0.0) & (len1 > 0.0)) ? std::sqrt(len0 / (len1 > 0.0 ? len1 : 1.0)) : 1.0;
+    hx *= sc;
+    hy *= sc;
+    hz *= sc;
+    const double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
+    hx += tx * dt;
+    hy += ty * dt;
+    hz += tz * dt;
+    const double ct = cn * shear_ratio;
+    double fx = -st * hx - ct * tx, fy = -st * hy - ct * ty, fz = -st * hz - ct * tz;
+    const double ft2 = fx * fx + fy * fy + fz * fz, cap = mu * fn;
+    const bool slide = ft2 > cap * cap;
+    const double s = slide ? cap / std::sqrt(ft2 > 0.0 ? ft2 : 1.0) : 1.0;
+    fx *= s;
+    fy *= s;
+    fz *= s;
+    const double st_safe = st > 0.0 ? st : 1.0;
+    hx = slide ? (st > 0.0 ? -(fx + ct * tx) / st_safe : 0.0) : hx;
+    hy = slide ? (st > 0.0 ? -(fy + ct * ty) / st_safe : 0.0) : hy;
+    hz = slide ? (st > 0.0 ? -(fz + ct * tz) / st_safe : 0.0) : hz;
+    hx = in ? hx : 0.0;
+    hy = in ? hy : 0.0;
+    hz = in ? hz : 0.0;
+    fx = in ? fx : 0.0;
+    fy = in ? fy : 0.0;
+    fz = in ? fz : 0.0;
+    fn = in ? fn : 0.0;
+    H[stride * c] = hx;
+    H[stride * c + 1] = hy;
+    H[stride * c + 2] = hz;
+    const double Fx = fx - fn * nx, Fy = fy - fn * ny, Fz = fz - fn * nz;
+    F[3 * c] = Fx;
+    F[3 * c + 1] = Fy;
+    F[3 * c + 2] = Fz;
+    const double cx = ny * Fz - nz * Fy, cy = nz * Fx - nx * Fz, cz = nx * Fy - ny * Fx;
+    TI[3 * c] = li * cx;
+    TI[3 * c + 1] = li * cy;
+    TI[3 * c + 2] = li * cz;
+    TJ[3 * c] = lj * cx;
+    TJ[3 * c + 1] = lj * cy;
+    TJ[3 * c + 2] = lj * cz;
+    FN[c] = fn;
+    if constexpr (kLoads) {
+      SN[c] = in ? sn : 0.0;
+      CN[c] = in ? cn : 0.0;
+    }
+    EN[c] = in ? 0.4 * fe * ov + 0.5 * st * (hx * hx + hy * hy + hz * hz) : 0.0;
+    A[c] = static_cast<std::uint8_t>(in);
+    if constexpr (kRolling) bfn[q] = fn;
+  }
+  if constexpr (kRolling) {
+    // Rolling resistance (contact/rolling.hpp): rolling velocity w_r = (w_i - w_j) less its part along n, cap
+    // mu_r R* F_n; epsd: a spring k_r = 2.25 S_n mu_r^2 R*^2 on the rolling rotation, capped, with a dashpot while
+    // below the cap; constant: -cap w_r / |w_r|. i gets the torque, j its opposite.
+#pragma omp simd
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::size_t c = c0 + q;
+      const bool in = bin[q] != 0.0;
+      const double nx = bnx[q], ny = bny[q], nz = bnz[q], reff = bre[q], fn = bfn[q], sn = bsn[q];
+      const double mu_r = PAVEDEM_ROW(q, kMuR), cr = PAVEDEM_ROW(q, kCr);
+      const bool epsd = PAVEDEM_ROW(q, kEpsd) != 0.0;
+      const double ox = bwx[q], oy = bwy[q], oz = bwz[q];
+      const double on = nx * ox + ny * oy + nz * oz;
+      const double wx = ox - nx * on, wy = oy - ny * on, wz = oz - nz * on;
+      const double cap = mu_r * reff * std::abs(fn);
+      // constant model
+      const double w2 = wx * wx + wy * wy + wz * wz;
+      const double w = std::sqrt(w2);
+      const double cw = w > 0.0 ? cap / (w > 0.0 ? w : 1.0) : 0.0;
+      const double kx = -(cw * wx), ky = -(cw * wy), kz = -(cw * wz);
+      // epsd model: the spring torque kept perpendicular to n with its magnitude, advanced, capped
+      double mx = 0.0, my = 0.0, mz = 0.0;
+      if constexpr (kRoll == 2) mx = H[stride * c + 3], my = H[stride * c + 4], mz = H[stride * c + 5];
+      const double len0 = mx * mx + my * my + mz * mz;
+      const double mn = nx * mx + ny * my + nz * mz;
+      const double rx = mx - nx * mn, ry = my - ny * mn, rz = mz - nz * mn;
+      const double len1 = rx * rx + ry * ry + rz * rz;
+      const double sc = std::sqrt(len0 / (len1 > 0.0 ? len1 : 1.0));
+      mx = len0 > 0.0 ? (len1 > 0.0 ? rx * sc : rx) : mx;
+      my = len0 > 0.0 ? (len1 > 0.0 ? ry * sc : ry) : my;
+      mz = len0 > 0.0 ? (len1 > 0.0 ? rz * sc : rz) : mz;
+      const double kr = 2.25 * sn * mu_r * mu_r * reff * reff;
+      mx -= kr * dt * wx;
+      my -= kr * dt * wy;
+      mz -= kr * dt * wz;
+      const double m2 = mx * mx + my * my + mz * mz;
+      const bool full = m2 > cap * cap;
+      const double mc = cap / std::sqrt(full ? m2 : 1.0);
+      mx = full ? mx * mc : mx;
+      my = full ? my * mc : my;
+      mz = full ? mz * mc : mz;
+      const double dx = full ? 0.0 : -cr * wx, dy = full ? 0.0 : -cr * wy, dz = full ? 0.0 : -cr * wz;
+      const double ex = mx + dx, ey = my + dy, ez = mz + dz;
+      const bool on_epsd = in & epsd;
+      if constexpr (kRoll == 2) {
+        H[stride * c + 3] = on_epsd ? mx : 0.0;
+        H[stride * c + 4] = on_epsd ? my : 0.0;
+        H[stride * c + 5] = on_epsd ? mz : 0.0;
+      }
+      const double tx = in ? (epsd ? ex : kx) : 0.0, ty = in ? (epsd ? ey : ky) : 0.0,
+                   tz = in ? (epsd ? ez : kz) : 0.0;
+      TI[3 * c] += tx;
+      TI[3 * c + 1] += ty;
+      TI[3 * c + 2] += tz;
+      TJ[3 * c] -= tx;
+      TJ[3 * c + 1] -= ty;
+      TJ[3 * c + 2] -= tz;
+      const double er = 0.5 * (mx * mx + my * my + mz * mz) / (kr > 0.0 ? kr : 1.0);
+      EN[c] += on_epsd & (kr > 0.0) ? er : 0.0;
+    }
+  }
+#undef PAVEDEM_ROW
+}
+
+/// Whether the block's contacts all use the same law: then its row is read once.
+inline bool one_law(const std::int16_t* L, std::size_t c0, std::size_t m) {
+  const std::int16_t l = L[c0];
+  for (std::size_t q = 1; q < m; ++q)
+    if (L[c0 + q] != l) return false;
+  return true;
+}
+
+template <long kStride, bool kLoads, int kRoll>
+[[gnu::always_inline]] inline void hertz_run(const PairBatch& b, std::size_t begin, std::size_t end,
+                                             const std::int16_t* L, const double* rows) {
+  const std::uint32_t* J = b.j;
+  const double* X = b.x->data();
+  const double* V = b.v->data();
+  const double* W = b.omega->data();
   for (std::size_t c0 = begin; c0 < end; c0 += kBlock) {
     const std::size_t m = std::min(kBlock, end - c0);
     // The next block's partners: their data is near in memory (Morton order) but not always in L2 on large beds.
@@ -53,133 +263,99 @@ template <long kStride, bool kLoads>
       __builtin_prefetch(X + 3 * j);
       __builtin_prefetch(V + 3 * j);
       __builtin_prefetch(W + 3 * j);
-      __builtin_prefetch(R + j);
-      __builtin_prefetch(M + j);
+      __builtin_prefetch(b.radius + j);
+      __builtin_prefetch(b.mass + j);
     }
-#pragma omp simd
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::size_t c = c0 + q;
-      const int i = static_cast<int>(I[c]), j = static_cast<int>(J[c]);  // 32-bit gathers
-      const double dx = X[3 * j] - X[3 * i], dy = X[3 * j + 1] - X[3 * i + 1], dz = X[3 * j + 2] - X[3 * i + 2];
-      const double d2 = dx * dx + dy * dy + dz * dz;
-      const double ri = R[i], rj = R[j], rs = ri + rj;
-      const bool in = d2 < rs * rs;
-      const double dist = std::sqrt(d2), inv = 1.0 / dist;
-      const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-      const double ov = in ? rs - dist : 0.0;
-      const double li = ri - 0.5 * ov, lj = rj - 0.5 * ov;
-      // Velocity of i's contact point relative to j's: v_i + w_i x (li n) - v_j + w_j x (lj n).
-      const double ax = li * W[3 * i] + lj * W[3 * j], ay = li * W[3 * i + 1] + lj * W[3 * j + 1],
-                   az = li * W[3 * i + 2] + lj * W[3 * j + 2];
-      const double vx = V[3 * i] - V[3 * j] + (ay * nz - az * ny);
-      const double vy = V[3 * i + 1] - V[3 * j + 1] + (az * nx - ax * nz);
-      const double vz = V[3 * i + 2] - V[3 * j + 2] + (ax * ny - ay * nx);
-      const double reff = ri * rj / rs, meff = M[i] * M[j] / (M[i] + M[j]);
-      const double a = std::sqrt(reff * ov);
-      const double sn = 2.0 * k.E * a, st = 8.0 * k.G * a;
-      const double vn = nx * vx + ny * vy + nz * vz;
-      const double fe = (4.0 / 3.0) * k.E * a * ov;
-      const double cn = k.damp * std::sqrt(sn * meff);
-      double fn = fe + cn * vn;
-      fn = fn < 0.0 ? 0.0 : fn;
-      bnx[q] = nx, bny[q] = ny, bnz[q] = nz;
-      bvx[q] = vx, bvy[q] = vy, bvz[q] = vz, bvn[q] = vn;
-      bli[q] = li, blj[q] = lj;
-      bfn[q] = fn, bsn[q] = sn, bcn[q] = cn, bfe[q] = fe, bov[q] = ov, bst[q] = st;
-      bin[q] = in ? 1.0 : 0.0;
-    }
-#pragma omp simd
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::size_t c = c0 + q;
-      const bool in = bin[q] != 0.0;
-      const double nx = bnx[q], ny = bny[q], nz = bnz[q];
-      const double vx = bvx[q], vy = bvy[q], vz = bvz[q], vn = bvn[q];
-      const double li = bli[q], lj = blj[q], sn = bsn[q], cn = bcn[q], fe = bfe[q], ov = bov[q], st = bst[q];
-      double fn = bfn[q];
-      // Tangential spring: rotated into the tangent plane keeping its length, advanced, capped (tangential.hpp).
-      double hx = H[stride * c], hy = H[stride * c + 1], hz = H[stride * c + 2];
-      const double len0 = hx * hx + hy * hy + hz * hz;
-      const double hn = hx * nx + hy * ny + hz * nz;
-      hx -= hn * nx;
-      hy -= hn * ny;
-      hz -= hn * nz;
-      const double len1 = hx * hx + hy * hy + hz * hz;
-      const double sc = ((len0 > 0.0) & (len1 > 0.0)) ? std::sqrt(len0 / (len1 > 0.0 ? len1 : 1.0)) : 1.0;
-      hx *= sc;
-      hy *= sc;
-      hz *= sc;
-      const double tx = vx - vn * nx, ty = vy - vn * ny, tz = vz - vn * nz;
-      hx += tx * dt;
-      hy += ty * dt;
-      hz += tz * dt;
-      const double ct = cn * k.shear_ratio;
-      double fx = -st * hx - ct * tx, fy = -st * hy - ct * ty, fz = -st * hz - ct * tz;
-      const double ft2 = fx * fx + fy * fy + fz * fz, cap = k.mu * fn;
-      const bool slide = ft2 > cap * cap;
-      const double s = slide ? cap / std::sqrt(ft2 > 0.0 ? ft2 : 1.0) : 1.0;
-      fx *= s;
-      fy *= s;
-      fz *= s;
-      const double st_safe = st > 0.0 ? st : 1.0;
-      hx = slide ? (st > 0.0 ? -(fx + ct * tx) / st_safe : 0.0) : hx;
-      hy = slide ? (st > 0.0 ? -(fy + ct * ty) / st_safe : 0.0) : hy;
-      hz = slide ? (st > 0.0 ? -(fz + ct * tz) / st_safe : 0.0) : hz;
-      hx = in ? hx : 0.0;
-      hy = in ? hy : 0.0;
-      hz = in ? hz : 0.0;
-      fx = in ? fx : 0.0;
-      fy = in ? fy : 0.0;
-      fz = in ? fz : 0.0;
-      fn = in ? fn : 0.0;
-      H[stride * c] = hx;
-      H[stride * c + 1] = hy;
-      H[stride * c + 2] = hz;
-      const double Fx = fx - fn * nx, Fy = fy - fn * ny, Fz = fz - fn * nz;
-      F[3 * c] = Fx;
-      F[3 * c + 1] = Fy;
-      F[3 * c + 2] = Fz;
-      const double cx = ny * Fz - nz * Fy, cy = nz * Fx - nx * Fz, cz = nx * Fy - ny * Fx;
-      TI[3 * c] = li * cx;
-      TI[3 * c + 1] = li * cy;
-      TI[3 * c + 2] = li * cz;
-      TJ[3 * c] = lj * cx;
-      TJ[3 * c + 1] = lj * cy;
-      TJ[3 * c + 2] = lj * cz;
-      FN[c] = fn;
-      if constexpr (kLoads) {
-        SN[c] = in ? sn : 0.0;
-        CN[c] = in ? cn : 0.0;
-      }
-      EN[c] = in ? 0.4 * fe * ov + 0.5 * st * (hx * hx + hy * hy + hz * hz) : 0.0;
-      A[c] = static_cast<std::uint8_t>(in);
-    }
+    if (!L)
+      hertz_block<kStride, kLoads, true, kRoll>(b, c0, m, nullptr, rows);
+    else if (one_law(L, c0, m))
+      hertz_block<kStride, kLoads, true, kRoll>(b, c0, m, nullptr, rows + kFamilyRow * L[c0]);
+    else
+      hertz_block<kStride, kLoads, false, kRoll>(b, c0, m, L, rows);
   }
 }
 
-PAVEDEM_CLONES void hertz_pairs_stride3(const PairBatch& b, std::size_t begin, std::size_t end, HertzConstants k) {
+PAVEDEM_CLONES void hertz_stride3(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
+                                  const double* rows) {
   if (b.stiffness)
-    hertz_pairs_body<3, true>(b, begin, end, k);
+    hertz_run<3, true, 0>(b, begin, end, L, rows);
   else
-    hertz_pairs_body<3, false>(b, begin, end, k);
+    hertz_run<3, false, 0>(b, begin, end, L, rows);
 }
 
-PAVEDEM_CLONES void hertz_pairs_any(const PairBatch& b, std::size_t begin, std::size_t end, HertzConstants k) {
+PAVEDEM_CLONES void hertz_any(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
+                              const double* rows) {
   if (b.stiffness)
-    hertz_pairs_body<0, true>(b, begin, end, k);
+    hertz_run<0, true, 0>(b, begin, end, L, rows);
   else
-    hertz_pairs_body<0, false>(b, begin, end, k);
+    hertz_run<0, false, 0>(b, begin, end, L, rows);
 }
+
+PAVEDEM_CLONES void hertz_rolling(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
+                                  const double* rows) {
+  if (b.stiffness)
+    hertz_run<0, true, 2>(b, begin, end, L, rows);
+  else
+    hertz_run<0, false, 2>(b, begin, end, L, rows);
+}
+
+PAVEDEM_CLONES void hertz_rolling_constant(const PairBatch& b, std::size_t begin, std::size_t end,
+                                           const std::int16_t* L, const double* rows) {
+  if (b.stiffness)
+    hertz_run<0, true, 1>(b, begin, end, L, rows);
+  else
+    hertz_run<0, false, 1>(b, begin, end, L, rows);
+}
+
+/// The rolling resistance the run can meet (kRoll of hertz_block): 0 none, 1 the constant model only, 2 epsd as
+/// well, from the rows of the laws it may use. An epsd law keeps 6 history doubles, so with fewer slots only the
+/// constant model can occur.
+int rolling_in(const PairBatch& b, const double* rows, int nrows) {
+  int roll = 0;
+  for (int l = 0; l < nrows; ++l) {
+    const double* r = rows + kFamilyRow * l;
+    if (r[kMuR] > 0.0) roll = std::max(roll, r[kEpsd] != 0.0 ? 2 : 1);
+  }
+  return roll == 2 && b.stride < 6 ? 1 : roll;
+}
+
+void hertz_family_kernel(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
+                         const double* rows, int nrows) {
+  const int roll = rolling_in(b, rows, L ? nrows : 1);
+  if (roll == 2)
+    hertz_rolling(b, begin, end, L, rows);
+  else if (roll == 1)
+    hertz_rolling_constant(b, begin, end, L, rows);
+  else if (b.stride == 3)
+    hertz_stride3(b, begin, end, L, rows);
+  else
+    hertz_any(b, begin, end, L, rows);
+}
+
+const PairFamily kHertzFamily{hertz_family_kernel};
 
 }  // namespace
 
+const PairFamily* hertz_family_row(const HertzMindlinLaw& law, const HertzRolling& rolling, double* row) {
+  std::fill_n(row, kFamilyRow, 0.0);
+  row[kE] = law.params().youngs_eff;
+  row[kG] = law.params().shear_eff;
+  row[kDamp] = law.damping_coefficient();
+  row[kShear] = law.shear_ratio();
+  row[kMu] = law.params().friction;
+  row[kMuR] = rolling.friction;
+  row[kCr] = rolling.damping;
+  row[kEpsd] = rolling.epsd ? 1.0 : 0.0;
+  return &kHertzFamily;
+}
+
 void HertzMindlinLaw::pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const {
   // The vector kernel keeps the tangential spring in the first three history slots, as evaluate() does.
-  const HertzConstants k{p_.youngs_eff, p_.shear_eff, damp_, shear_ratio_, p_.friction};
-  if (b.stride == 3)
-    hertz_pairs_stride3(b, begin, end, k);
-  else
-    hertz_pairs_any(b, begin, end, k);
+  double row[kFamilyRow];
+  hertz_family_row(*this, {}, row)->kernel(b, begin, end, nullptr, row, 1);
 }
+
+const PairFamily* HertzMindlinLaw::pair_family(double* row) const { return hertz_family_row(*this, {}, row); }
 
 void HertzMindlinLaw::scalar_pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const {
   ContactLawImpl<HertzMindlinLaw>::pair_batch(b, begin, end);

@@ -20,6 +20,18 @@ HertzModuli hertz_moduli(const Material& a, const Material& b, double stiffness_
 /// material's own E*_self = E / (2 (1 - nu^2)) (the contact is that much softer than the material).
 double limited_rayleigh_time(const Material& particle, double radius, double stiffness_limit);
 
+class HertzMindlinLaw;
+
+/// Rolling resistance on a Hertz-Mindlin contact, as the family kernel takes it (contact/rolling.hpp).
+struct HertzRolling {
+  double friction = 0.0;  ///< mu_r; 0: none
+  double damping = 0.0;   ///< C_r of epsd, N m s
+  bool epsd = false;      ///< epsd model, else constant
+};
+/// Writes `law`'s row of constants, with `rolling` on top, for the Hertz family's kernel (contact/hertz_kernel.cpp:
+/// Hertz-Mindlin with and without rolling resistance, evaluated together) and returns that family.
+const PairFamily* hertz_family_row(const HertzMindlinLaw& law, const HertzRolling& rolling, double* row);
+
 class HertzMindlinLaw final : public ContactLawImpl<HertzMindlinLaw> {
  public:
   struct Params {
@@ -43,6 +55,10 @@ class HertzMindlinLaw final : public ContactLawImpl<HertzMindlinLaw> {
   const Params& params() const { return p_; }
   /// The batch kernel written for the vectoriser (contact/hertz_kernel.cpp).
   void pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const override;
+  /// The Hertz family (hertz_family_row()), without rolling resistance.
+  const PairFamily* pair_family(double* row) const override;
+  double damping_coefficient() const { return damp_; }
+  double shear_ratio() const { return shear_ratio_; }
   /// The generic loop over evaluate(), kept as the twin the vector kernel is tested against.
   void scalar_pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const;
 

@@ -62,6 +62,20 @@ struct PairBatch {
   double dt;
 };
 
+/// Doubles in one law's row of constants for a family kernel (PairFamily).
+inline constexpr int kFamilyRow = 8;
+
+/// Laws whose particle pairs one batch kernel evaluates together, each contact with its own law's row of constants.
+/// Along the (i, j)-ordered contact list of a mixture (stones and mastic balls) the law changes every few contacts;
+/// a family kernel takes the whole run of its members at once instead of one short run per law.
+struct PairFamily {
+  /// Evaluates contacts [begin, end) of `b`: contact c with the row `rows + kFamilyRow * law[c]` of the `nrows`
+  /// rows (laws outside the family have rows of zeros), or, when `law` is null, every contact with `rows` itself
+  /// (nrows 1).
+  void (*kernel)(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law, const double* rows,
+                 int nrows);
+};
+
 struct LawContext {
   const Material& a;  ///< material of particle i
   const Material& b;  ///< material of j (particle or wall)
@@ -98,6 +112,13 @@ class ContactLaw {
   /// compute() through the virtual table for each; laws derived from ContactLawImpl get the same loop with their
   /// evaluate() inlined (contact/pair_kernel.hpp).
   virtual void pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const;
+  /// The family whose kernel evaluates this law's particle pairs together with other members' (World uses it for
+  /// every run of contacts whose laws share it), and this law's row of kFamilyRow constants, written to `row`;
+  /// null (the default): none, pair_batch() takes each run of this law. Valid after prepare().
+  virtual const PairFamily* pair_family(double* row) const {
+    (void)row;
+    return nullptr;
+  }
 };
 
 /// Most history doubles one contact may keep (Burger's 8 + rolling resistance 3 fit); the contact arrays use the

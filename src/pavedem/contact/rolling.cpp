@@ -2,11 +2,27 @@
 
 #include <cmath>
 
+#include "pavedem/contact/hertz_mindlin.hpp"
+
 namespace pavedem {
 
 RollingResistance::RollingResistance(std::unique_ptr<ContactLaw> base, const Params& p)
     : base_(std::move(base)), p_(p), base_history_(base_->history_size()) {
   name_ = std::string(base_->name()) + (p.model == RollingModel::Epsd ? " + rolling epsd" : " + rolling constant");
+}
+
+const PairFamily* RollingResistance::pair_family(double* row) const {
+  const auto* hertz = dynamic_cast<const HertzMindlinLaw*>(base_.get());
+  if (!hertz) return nullptr;
+  return hertz_family_row(*hertz, HertzRolling{p_.friction, p_.damping, p_.model == RollingModel::Epsd}, row);
+}
+
+void RollingResistance::pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const {
+  double row[kFamilyRow];
+  if (const PairFamily* f = pair_family(row))
+    f->kernel(b, begin, end, nullptr, row, 1);
+  else
+    ContactLaw::pair_batch(b, begin, end);
 }
 
 void RollingResistance::mirror_history(double* h) const {

@@ -38,6 +38,15 @@ class RollingResistance final : public ContactLaw {
     return base_->critical_time_step(particle, radius, mass);
   }
   void compute(const ContactKinematics& k, double* history, ContactResult& out) const override;
+  /// On a Hertz-Mindlin base: the Hertz family's vector kernel (contact/hertz_kernel.cpp); otherwise compute() for
+  /// each contact.
+  void pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const override;
+  /// The Hertz family on a Hertz-Mindlin base, else none.
+  const PairFamily* pair_family(double* row) const override;
+  /// compute() for each contact (the generic loop), kept as the twin the vector kernel is tested against.
+  void scalar_pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const {
+    ContactLaw::pair_batch(b, begin, end);
+  }
   const ContactLaw& base() const { return *base_; }
   const Params& params() const { return p_; }
 

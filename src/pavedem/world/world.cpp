@@ -85,6 +85,10 @@ void World::prepare_laws() {
     const auto [a, b] = interactions.pairs()[k];
     laws[k]->prepare(materials[a], materials[b], rmax);
   }
+  // Each law's batch family and row of constants (after prepare(): they may depend on it).
+  law_family_.assign(laws.size(), nullptr);
+  family_rows_.assign(laws.size() * kFamilyRow, 0.0);
+  for (std::size_t k = 0; k < laws.size(); ++k) law_family_[k] = laws[k]->pair_family(family_rows_.data() + kFamilyRow * k);
 }
 
 void World::initialize(double dt) {
@@ -271,7 +275,9 @@ void World::compute_forces(bool kick) {
   const double dt = dt_;
 
   // Particle-particle contacts, each independent. Every thread takes one contiguous block of contacts and hands
-  // each run of contacts that share a law to that law's batch kernel (one virtual call per run).
+  // each run of contacts whose laws share a batch family to that family's kernel, with the laws' rows of constants
+  // (a mixture's laws alternate along the list), and each run of one law outside any family to that law's batch
+  // kernel (one virtual call per run).
   const std::size_t npp = pp_.size();
   const PairBatch batch{P.x.data(),         P.v.data(),          P.omega.data(),    P.radius.data(),
                         P.mass.data(),      pp_.i.data(),        pp_.j.data(),      pp_.history.data(),
@@ -284,10 +290,27 @@ void World::compute_forces(bool kick) {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t end = npp * (t + 1) / nt;
+    const std::int16_t* law = pp_.law.data();
     for (std::size_t a = npp * t / nt; a < end;) {
       std::size_t e = a + 1;
-      while (e < end && pp_.law[e] == pp_.law[a]) ++e;
-      laws[pp_.law[a]]->pair_batch(batch, a, e);
+      if (const PairFamily* f = law_family_[law[a]]) {
+        // The run of the family, and whether it holds more than one law (else the kernel reads one row).
+        const std::int16_t l0 = law[a];
+        bool mixed = false;
+        for (; e < end; ++e) {
+          const std::int16_t l = law[e];
+          if (l == l0) continue;
+          if (law_family_[l] != f) break;
+          mixed = true;
+        }
+        if (mixed)
+          f->kernel(batch, a, e, law, family_rows_.data(), static_cast<int>(laws.size()));
+        else
+          f->kernel(batch, a, e, nullptr, family_rows_.data() + kFamilyRow * l0, 1);
+      } else {
+        while (e < end && law[e] == law[a]) ++e;
+        laws[law[a]]->pair_batch(batch, a, e);
+      }
       a = e;
     }
   }

@@ -114,6 +114,8 @@ class World {
   std::uint64_t last_rebuild_step_ = 0;  // steps_ at the last rebuild
   double mean_diameter_ = 0.0;           // bounds of the automatic skin
   std::vector<std::uint32_t> index_of_id_;
+  std::vector<const PairFamily*> law_family_;  // per law of interactions: its batch family, or null (prepare_laws())
+  std::vector<double> family_rows_;            // per law: its kFamilyRow constants for the family kernel
   NeighborSearch search_;
   std::vector<PairKey> keys_;
   ContactSet pp_{false}, pw_;  // particle pairs feed no servo: no stiffness or damping kept
