@@ -397,11 +397,7 @@ World mixed_bed() {
   w.interactions.set(1, 1, std::make_unique<RollingResistance>(std::make_unique<HertzMindlinLaw>(b, b, 0.2, 0.3),
                                                                RollingResistance::Params{0.2, RollingModel::Constant, 0.0}));
   const double L = 0.03;
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ()));
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX()));
-  w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX()));
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY()));
-  w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY()));
+  open_box(w, L);
   Rng rng(17);
   FillRegion box;
   box.max = Vec3(L, L, 0.03);

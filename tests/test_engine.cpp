@@ -35,11 +35,7 @@ World poured_bed(std::size_t n, NeighborMethod method, double height = 0.025) {
   add_material(w, "m", 2500, 5e7, 0.25);
   hertz_everywhere(w, 0.5, 0.5);
   const double L = 0.04;
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ()));
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX()));
-  w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX()));
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY()));
-  w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY()));
+  open_box(w, L);
   Rng rng(42);
   FillRegion box;
   box.min = Vec3::Zero();
@@ -336,11 +332,7 @@ TEST(Determinism, SpatialSortingDoesNotChangeThePhysics) {
     add_material(w, "m", 2500, 5e7, 0.25);
     hertz_everywhere(w, 0.5, 0.5);
     const double L = 0.03;
-    w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ()));
-    w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX()));
-    w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX()));
-    w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY()));
-    w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY()));
+    open_box(w, L);
     Rng rng(9);
     FillRegion box;
     box.max = Vec3(L, L, 0.012);

@@ -45,6 +45,15 @@ inline Wall plane(const Vec3& point, const Vec3& normal, int material = 0) {
   return w;
 }
 
+/// A floor at z = 0 and four side walls round [0, L] x [0, L]: the open box the tests pour beds into.
+inline void open_box(World& w, double L, int material = 0) {
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ(), material));
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX(), material));
+  w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX(), material));
+  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY(), material));
+  w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY(), material));
+}
+
 inline double sphere_mass(double rho, double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; }
 
 }  // namespace pavedem::test

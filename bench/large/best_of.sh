@@ -8,30 +8,17 @@
 # BUILD_DIR: a build with bench/pavedem_bench (e.g. build-bench, or a worktree's). Needs the settled bed of the last
 # `bench/run_cases.sh dense` (bench/work/cases/settled_*.xyz). THREADS (default 1) as in run_cases.sh.
 set -euo pipefail
-ROOT=$(git -C "$(dirname "$0")" rev-parse --show-toplevel)
-PY=/usr/bin/python3
-ROUNDS=3 STEPS=500
-while getopts "n:s:" o; do
-  case $o in n) ROUNDS=$OPTARG ;; s) STEPS=$OPTARG ;; *) exit 2 ;; esac
-done
-shift $((OPTIND - 1))
-(($#)) || { sed -n 2,9p "$0"; exit 2; }
-SETTLED=$(ls -t "$ROOT"/bench/work/cases/settled_*.xyz 2>/dev/null | head -1)
-[ -n "$SETTLED" ] || { echo "best_of: no settled bed: run bench/run_cases.sh dense first" >&2; exit 1; }
-WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+usage() { sed -n 2,9p "$0"; exit 2; }
+source "$(dirname "$0")/common.sh"
+set -- "${ARGS[@]}"
+(($#)) || usage
 "$PY" "$ROOT/bench/large/tile_bed.py" "$SETTLED" 1 1 "$WORK/t1.xyz" >/dev/null
 "$PY" "$ROOT/bench/large/tile_bed.py" "$SETTLED" 5 2 "$WORK/t10.xyz" >/dev/null
-rate() {  # build bed x1 y1
-  "$1/bench/pavedem_bench" "$ROOT/bench/dense_bed/dense.toml" --threads "${THREADS:-1}" --settle 1000 --steps "$STEPS" \
-    --set "spheres_from_file.path=$2" --set "wall[2].point=[$3, 0, 0]" --set "wall[4].point=[0, $4, 0]" |
-    "$PY" -c "import json, sys; j = json.load(sys.stdin); print(j['particles'] * j['steps'] / j['seconds'])"
-}
 declare -A best
 for r in $(seq "$ROUNDS"); do
   for b in "$@"; do
-    a=$(rate "$b" "$WORK/t1.xyz" 0.1 0.1)
-    c=$(rate "$b" "$WORK/t10.xyz" 0.5 0.2)
+    a=$(rate "$b" "${THREADS:-1}" "$WORK/t1.xyz" 0.1 0.1)
+    c=$(rate "$b" "${THREADS:-1}" "$WORK/t10.xyz" 0.5 0.2)
     echo "round $r  $b  1e4 $a  1e5 $c" >&2
     best[$b,1]=$("$PY" -c "print(max($a, ${best[$b,1]:-0}))")
     best[$b,10]=$("$PY" -c "print(max($c, ${best[$b,10]:-0}))")
