@@ -5,7 +5,7 @@
 # Runs the built-in default and tests/validation/gyratory_depth.toml, 20 gyrations each, for every seed given
 # (default 1 2 3 4), two runs at a time on one thread each, into runs/validate_ensemble/; then
 # scripts/ensemble_gyratory.py summarises them together with the seed-2025 runs of scripts/validate_gyratory.sh
-# (runs/validate_gyratory/{default,depth}, first 20 cycles). About 25 minutes on 2 cores.
+# (runs/validate_gyratory/{default,depth}, first 20 cycles). About 40 minutes on 2 cores.
 #   bash scripts/validate_ensemble.sh [SEED ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
