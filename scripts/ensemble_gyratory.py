@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_gyratory import DATA, IMG, curve, log_fit, plt, relative_rotation, rows  # noqa: E402
+from plot_gyratory import DATA, IMG, curve, half_means, log_fit, plt, relative_rotation, rows  # noqa: E402
 
 CYCLES = 20
 DEFAULT_DEPTH = {"upper": 1 / 3, "lower": 2 / 3}
@@ -45,12 +45,8 @@ def halves_gain(run):
         by_g.setdefault(int(r["gyration"]), []).append(float(r["packing_fraction"]))
     if 0 not in by_g or 1 not in by_g:
         return None
-    out = []
-    for g in (0, 1):
-        inner = np.array(by_g[g][1:-1])
-        half = len(inner) // 2
-        out.append((inner[:half].mean(), inner[half:].mean()))
-    return out[1][0] - out[0][0], out[1][1] - out[0][1]
+    (b0, t0), (b1, t1) = half_means(by_g[0]), half_means(by_g[1])
+    return b1 - b0, t1 - t0
 
 
 def slope(run):

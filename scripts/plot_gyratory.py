@@ -51,6 +51,13 @@ def log_fit(n, gmm):
     return a, b, r2
 
 
+def half_means(packing):
+    """Mean packing of the bottom and the top half of a specimen's layers (bottom first), the outer two excluded."""
+    inner = np.asarray(packing[1:-1])
+    half = len(inner) // 2
+    return inner[:half].mean(), inner[half:].mean()
+
+
 def relative_rotation(run, rpm=30.0):
     """Per sensor: list of (cycle, relative rotation in degrees) over the gyrating phase."""
     s = rows(os.path.join(run, "sensors.csv"))
@@ -118,9 +125,7 @@ def main():
         for gy, v in sorted(by_g.items()):
             z = np.array([p[0] for p in v])
             pf = np.array([p[1] for p in v])
-            inner = pf[1:-1]
-            half = len(inner) // 2
-            bot, top = inner[:half].mean(), inner[half:].mean()
+            bot, top = half_means(pf)
             print(f"  {gy:4d}  {bot:.4f}  {top:.4f}")
             f.write(f"{gy},{bot:.6f},{top:.6f}\n")
             ax.plot(pf, z, "-", label=f"N = {gy}")

@@ -6,6 +6,7 @@
 # (default 1 2 3 4), two runs at a time on one thread each, into runs/validate_ensemble/; then
 # scripts/ensemble_gyratory.py summarises them together with the seed-2025 runs of scripts/validate_gyratory.sh
 # (runs/validate_gyratory/{default,depth}, first 20 cycles). About 40 minutes on 2 cores.
+# A specimen that stops (e.g. at the overlap limit) is left out of the summary; its log says why.
 #   bash scripts/validate_ensemble.sh [SEED ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -186,7 +186,7 @@ template <long kStride, bool kLoads, bool kUniform, int kRoll>
       const bool in = bin[q] != 0.0;
       const double nx = bnx[q], ny = bny[q], nz = bnz[q], reff = bre[q], fn = bfn[q], sn = bsn[q];
       const double mu_r = PAVEDEM_ROW(q, kMuR), cr = PAVEDEM_ROW(q, kCr);
-      const bool epsd = PAVEDEM_ROW(q, kEpsd) != 0.0;
+      const bool epsd = kRoll == 2 && PAVEDEM_ROW(q, kEpsd) != 0.0;  // kRoll 1: the constant model only
       const double ox = bwx[q], oy = bwy[q], oz = bwz[q];
       const double on = nx * ox + ny * oy + nz * oz;
       const double wx = ox - nx * on, wy = oy - ny * on, wz = oz - nz * on;

@@ -7,14 +7,16 @@
 namespace pavedem {
 
 RollingResistance::RollingResistance(std::unique_ptr<ContactLaw> base, const Params& p)
-    : base_(std::move(base)), p_(p), base_history_(base_->history_size()) {
+    : base_(std::move(base)),
+      hertz_base_(dynamic_cast<const HertzMindlinLaw*>(base_.get())),
+      p_(p),
+      base_history_(base_->history_size()) {
   name_ = std::string(base_->name()) + (p.model == RollingModel::Epsd ? " + rolling epsd" : " + rolling constant");
 }
 
 const PairFamily* RollingResistance::pair_family(double* row) const {
-  const auto* hertz = dynamic_cast<const HertzMindlinLaw*>(base_.get());
-  if (!hertz) return nullptr;
-  return hertz_family_row(*hertz, HertzRolling{p_.friction, p_.damping, p_.model == RollingModel::Epsd}, row);
+  if (!hertz_base_) return nullptr;
+  return hertz_family_row(*hertz_base_, HertzRolling{p_.friction, p_.damping, p_.model == RollingModel::Epsd}, row);
 }
 
 void RollingResistance::pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const {

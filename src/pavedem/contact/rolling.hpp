@@ -16,6 +16,8 @@
 
 namespace pavedem {
 
+class HertzMindlinLaw;
+
 enum class RollingModel { Constant, Epsd };
 
 class RollingResistance final : public ContactLaw {
@@ -52,6 +54,7 @@ class RollingResistance final : public ContactLaw {
 
  private:
   std::unique_ptr<ContactLaw> base_;
+  const HertzMindlinLaw* hertz_base_;  ///< base_ when it is Hertz-Mindlin (the Hertz family), else null
   Params p_;
   int base_history_;
   std::string name_;
