@@ -101,23 +101,27 @@ TEST(Determinism, FastPathEqualsBruteForceTwinBitForBit) {
   }
 }
 
-TEST(Determinism, OneAndTwoThreadsGiveIdenticalResults) {
+TEST(Determinism, OneTwoAndThreeThreadsGiveIdenticalResults) {
+  // 1200 particles, not Morton-sorted (below sort_min_particles): many contacts (i, j) span two threads' ranges of
+  // particles, so compute_forces defers many sums past its barrier; one thread takes two chunks of particles.
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   World a = poured_bed(1200, NeighborMethod::Cells, 0.03);
   for (int s = 0; s < 4000; ++s) a.step();
-  omp_set_num_threads(2);
-  World b = poured_bed(1200, NeighborMethod::Cells, 0.03);
-  for (int s = 0; s < 4000; ++s) b.step();
-  omp_set_num_threads(saved);
   ASSERT_GT(a.active_contacts(), 500u);
-  EXPECT_EQ(a.rebuilds(), b.rebuilds());
-  for (std::size_t i = 0; i < a.particles.size(); ++i) {
-    ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << i;
-    ASSERT_EQ(a.particles.v[i], b.particles.v[i]) << i;
-    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << i;
+  for (int threads : {2, 3}) {
+    omp_set_num_threads(threads);
+    World b = poured_bed(1200, NeighborMethod::Cells, 0.03);
+    for (int s = 0; s < 4000; ++s) b.step();
+    EXPECT_EQ(a.rebuilds(), b.rebuilds()) << threads << " threads";
+    for (std::size_t i = 0; i < a.particles.size(); ++i) {
+      ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << i << ", " << threads << " threads";
+      ASSERT_EQ(a.particles.v[i], b.particles.v[i]) << i << ", " << threads << " threads";
+      ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << i << ", " << threads << " threads";
+    }
+    for (std::size_t k = 0; k < a.walls.size(); ++k) ASSERT_EQ(a.walls[k].force, b.walls[k].force);
   }
-  for (std::size_t k = 0; k < a.walls.size(); ++k) ASSERT_EQ(a.walls[k].force, b.walls[k].force);
+  omp_set_num_threads(saved);
 }
 
 TEST(Contacts, HistorySurvivesNeighbourListRebuilds) {

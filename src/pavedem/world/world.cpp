@@ -252,6 +252,16 @@ void World::build_adjacency() {
     adj_[fill[pp_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
     adj_[fill[pp_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
   }
+  // pp_ is sorted by (i, j): particle p's contacts as i are [pp_start_[p], pp_start_[p + 1]). Its entries as j come
+  // first in its adjacency, sorted by i: the first one names the smallest i it waits for (compute_forces).
+  pp_start_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < pp_.size(); ++k) ++pp_start_[pp_.i[k] + 1];
+  for (std::size_t p = 0; p < n; ++p) pp_start_[p + 1] += pp_start_[p];
+  first_i_.resize(n);
+  for (std::size_t p = 0; p < n; ++p) {
+    const bool as_j = adj_start_[p] < adj_start_[p + 1] && (adj_[adj_start_[p]] & 1u);
+    first_i_[p] = as_j ? pp_.i[adj_[adj_start_[p]] >> 1] : static_cast<std::uint32_t>(p);
+  }
   wall_start_.assign(n + 1, 0);
   for (std::size_t k = 0; k < pw_.size(); ++k) ++wall_start_[pw_.i[k] + 1];
   for (std::size_t p = 0; p < n; ++p) wall_start_[p + 1] += wall_start_[p];
@@ -268,57 +278,40 @@ bool World::needs_rebuild(double d2max) const {
   return dp + dw > skin_;
 }
 
-void World::compute_forces(bool kick) {
-  Particles& P = particles;
-  const std::size_t n = P.size();
+void World::pair_range(const PairBatch& batch, std::size_t a, std::size_t end) const {
+  // Each run of contacts whose laws share a batch family goes to that family's kernel with the laws' rows of
+  // constants (a mixture's laws alternate along the list), each run of one law outside any family to that law's
+  // batch kernel (one virtual call per run).
   const auto& laws = interactions.laws();
-  const double dt = dt_;
-
-  // Particle-particle contacts, each independent. Every thread takes one contiguous block of contacts and hands
-  // each run of contacts whose laws share a batch family to that family's kernel, with the laws' rows of constants
-  // (a mixture's laws alternate along the list), and each run of one law outside any family to that law's batch
-  // kernel (one virtual call per run).
-  const std::size_t npp = pp_.size();
-  const PairBatch batch{P.x.data(),         P.v.data(),          P.omega.data(),    P.radius.data(),
-                        P.mass.data(),      pp_.i.data(),        pp_.j.data(),      pp_.history.data(),
-                        pp_.stride,         pp_.force.data(),    pp_.torque_i.data(), pp_.torque_j.data(),
-                        pp_.normal_force.data(), pp_.loads ? pp_.stiffness.data() : nullptr,
-                        pp_.loads ? pp_.damping.data() : nullptr, pp_.energy.data(),
-                        pp_.active.data(),  dt};
-#pragma omp parallel if (n > kParallelMin)
-  {
-    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t end = npp * (t + 1) / nt;
-    const std::int16_t* law = pp_.law.data();
-    for (std::size_t a = npp * t / nt; a < end;) {
-      std::size_t e = a + 1;
-      if (const PairFamily* f = law_family_[law[a]]) {
-        // The run of the family, and whether it holds more than one law (else the kernel reads one row).
-        const std::int16_t l0 = law[a];
-        bool mixed = false;
-        for (; e < end; ++e) {
-          const std::int16_t l = law[e];
-          if (l == l0) continue;
-          if (law_family_[l] != f) break;
-          mixed = true;
-        }
-        if (mixed)
-          f->kernel(batch, a, e, law, family_rows_.data(), static_cast<int>(laws.size()));
-        else
-          f->kernel(batch, a, e, nullptr, family_rows_.data() + kFamilyRow * l0, 1);
-      } else {
-        while (e < end && law[e] == law[a]) ++e;
-        laws[law[a]]->pair_batch(batch, a, e);
+  const std::int16_t* law = pp_.law.data();
+  while (a < end) {
+    std::size_t e = a + 1;
+    if (const PairFamily* f = law_family_[law[a]]) {
+      // The run of the family, and whether it holds more than one law (else the kernel reads one row).
+      const std::int16_t l0 = law[a];
+      bool mixed = false;
+      for (; e < end; ++e) {
+        const std::int16_t l = law[e];
+        if (l == l0) continue;
+        if (law_family_[l] != f) break;
+        mixed = true;
       }
-      a = e;
+      if (mixed)
+        f->kernel(batch, a, e, law, family_rows_.data(), static_cast<int>(laws.size()));
+      else
+        f->kernel(batch, a, e, nullptr, family_rows_.data() + kFamilyRow * l0, 1);
+    } else {
+      while (e < end && law[e] == law[a]) ++e;
+      laws[law[a]]->pair_batch(batch, a, e);
     }
+    a = e;
   }
+}
 
-  // Particle-wall contacts.
-  const std::size_t npw = pw_.size();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::size_t k = 0; k < npw; ++k) {
+void World::wall_range(std::size_t k0, std::size_t k1) {
+  const Particles& P = particles;
+  const auto& laws = interactions.laws();
+  for (std::size_t k = k0; k < k1; ++k) {
     const std::uint32_t i = pw_.i[k];
     const Wall& w = walls[pw_.j[k]];
     const ContactLaw& law = *laws[pw_.law[k]];
@@ -342,7 +335,7 @@ void World::compute_forces(bool kick) {
     kin.rel_omega = P.omega[i] - w.omega;
     kin.radius_eff = ri;
     kin.mass_eff = P.mass[i];
-    kin.dt = dt;
+    kin.dt = dt_;
     ContactResult res;
     law.compute(kin, hist, res);
     pw_.force[k] = res.force;
@@ -354,55 +347,112 @@ void World::compute_forces(bool kick) {
     pw_.energy[k] = res.energy;
     pw_.active[k] = res.active ? 1 : 2;
   }
+}
 
+[[gnu::always_inline]] inline void World::sum_particle(std::size_t p, bool kick) {
   // Per-particle sums in a fixed order (contact order), so the result is the same for any thread count. A contact
   // that carries no load has zero force and torque (PairBatch), so every contact is added without a test: a branch
   // on the state would be mispredicted often.
-  const Vec3 g = settings.gravity;
-  const double alpha = settings.local_damping, visc = settings.viscous_damping;
-  const double h = 0.5 * dt;
+  Particles& P = particles;
   const Vec3* __restrict FP = pp_.force.data();
   const Vec3* __restrict TI = pp_.torque_i.data();
   const Vec3* __restrict TJ = pp_.torque_j.data();
   const std::uint32_t* __restrict ADJ = adj_.data();
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (std::size_t p = 0; p < n; ++p) {
-    Vec3 f = P.mass[p] * g;
-    Vec3 t = Vec3::Zero();
-    for (std::uint32_t s = adj_start_[p]; s < adj_start_[p + 1]; ++s) {
-      // Without branches (i or j is a coin toss for the predictor): the sign and the torque array are selected.
-      // f + (-1 F) is exactly f - F.
-      const std::uint32_t e = ADJ[s];
-      const std::size_t k = e >> 1;
-      const double sign = 1.0 - 2.0 * static_cast<double>(e & 1u);
-      const Vec3* tq = (e & 1u) ? TJ : TI;
-      f += sign * FP[k];
-      t += tq[k];
+  Vec3 f = P.mass[p] * settings.gravity;
+  Vec3 t = Vec3::Zero();
+  for (std::uint32_t s = adj_start_[p]; s < adj_start_[p + 1]; ++s) {
+    // Without branches (i or j is a coin toss for the predictor): the sign and the torque array are selected.
+    // f + (-1 F) is exactly f - F.
+    const std::uint32_t e = ADJ[s];
+    const std::size_t k = e >> 1;
+    const double sign = 1.0 - 2.0 * static_cast<double>(e & 1u);
+    const Vec3* tq = (e & 1u) ? TJ : TI;
+    f += sign * FP[k];
+    t += tq[k];
+  }
+  for (std::uint32_t k = wall_start_[p]; k < wall_start_[p + 1]; ++k) {
+    if (pw_.active[k] != 1) continue;
+    f += pw_.force[k];
+    t += pw_.torque_i[k];
+  }
+  const double alpha = settings.local_damping, visc = settings.viscous_damping;
+  if (visc > 0.0) {
+    f -= visc * P.mass[p] * P.v[p];
+    t -= visc * P.inertia[p].cwiseProduct(P.omega[p]);
+  }
+  if (alpha > 0.0) {
+    // Local non-viscous damping: each component reduced by alpha |F| against the direction of motion.
+    for (int c = 0; c < 3; ++c) {
+      if (P.v[p][c] != 0.0) f[c] -= alpha * std::abs(f[c]) * (P.v[p][c] > 0.0 ? 1.0 : -1.0);
+      if (P.omega[p][c] != 0.0) t[c] -= alpha * std::abs(t[c]) * (P.omega[p][c] > 0.0 ? 1.0 : -1.0);
     }
-    for (std::uint32_t k = wall_start_[p]; k < wall_start_[p + 1]; ++k) {
-      if (pw_.active[k] != 1) continue;
-      f += pw_.force[k];
-      t += pw_.torque_i[k];
+  }
+  P.force[p] = f;
+  P.torque[p] = t;
+  if (kick) {
+    // The second half kick of the step, fused with the sums to save a pass over the particles.
+    const double h = 0.5 * dt_;
+    P.v[p] += (h / P.mass[p]) * f;
+    // Spheres: isotropic inertia, so d(omega)/dt = T / I in the world frame. Clumps will integrate the Euler
+    // equations in the body frame here (their inertia is not isotropic).
+    P.omega[p] += (h / P.inertia[p].x()) * t;
+  }
+}
+
+std::size_t World::thread_split(std::size_t s, std::size_t nt) const {
+  // Where the running count of contacts (as i) plus particles crosses s / nt of the whole: one particle weighs about
+  // as much as one contact.
+  const std::size_t n = particles.size();
+  if (s == 0) return 0;
+  if (s >= nt) return n;
+  if (pp_start_.size() != n + 1) return n * s / nt;  // no lists for these particles yet
+  const std::size_t target = (pp_.size() + n) * s / nt;
+  std::size_t lo = 0, hi = n;
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (pp_start_[mid] + mid < target) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
+void World::compute_forces(bool kick) {
+  Particles& P = particles;
+  const std::size_t n = P.size();
+  const PairBatch batch{P.x.data(),         P.v.data(),          P.omega.data(),    P.radius.data(),
+                        P.mass.data(),      pp_.i.data(),        pp_.j.data(),      pp_.history.data(),
+                        pp_.stride,         pp_.force.data(),    pp_.torque_i.data(), pp_.torque_j.data(),
+                        pp_.normal_force.data(), pp_.loads ? pp_.stiffness.data() : nullptr,
+                        pp_.loads ? pp_.damping.data() : nullptr, pp_.energy.data(),
+                        pp_.active.data(),  dt_};
+
+  // One pass in chunks of particles, in one parallel region. Every thread takes one contiguous range of particles,
+  // about the same number of contacts for each (thread_split(); the contacts are sorted by i: a particle range is a
+  // contact range).
+  // For each chunk of its range it computes the contacts (i, j) with i in the chunk and the chunk's wall contacts,
+  // and then sums the chunk's particles, while their contacts are still in the cache: a particle p's contacts are
+  // (i, p) with i <= p and (p, j), so once the chunk holding p is done, all of them are. Only a particle with a
+  // contact (i, p) whose i lies in an earlier thread's range (kept per particle in first_i_) must wait for that
+  // thread: it is summed after the one barrier. Each contact and each sum does the same arithmetic in the same order
+  // as in any other split, so the result does not depend on the thread count. The sum also kicks the particle,
+  // which is safe: later chunks, and other threads before the barrier, read only particles not yet summed.
+  constexpr std::size_t kChunk = 1024;
+#pragma omp parallel if (n > kParallelMin)
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t b = thread_split(t, nt), e = thread_split(t + 1, nt);
+    for (std::size_t p0 = b; p0 < e; p0 += kChunk) {
+      const std::size_t p1 = std::min(e, p0 + kChunk);
+      pair_range(batch, pp_start_[p0], pp_start_[p1]);
+      wall_range(wall_start_[p0], wall_start_[p1]);
+      for (std::size_t p = p0; p < p1; ++p)
+        if (first_i_[p] >= b) sum_particle(p, kick);
     }
-    if (visc > 0.0) {
-      f -= visc * P.mass[p] * P.v[p];
-      t -= visc * P.inertia[p].cwiseProduct(P.omega[p]);
-    }
-    if (alpha > 0.0) {
-      // Local non-viscous damping: each component reduced by alpha |F| against the direction of motion.
-      for (int c = 0; c < 3; ++c) {
-        if (P.v[p][c] != 0.0) f[c] -= alpha * std::abs(f[c]) * (P.v[p][c] > 0.0 ? 1.0 : -1.0);
-        if (P.omega[p][c] != 0.0) t[c] -= alpha * std::abs(t[c]) * (P.omega[p][c] > 0.0 ? 1.0 : -1.0);
-      }
-    }
-    P.force[p] = f;
-    P.torque[p] = t;
-    if (kick) {
-      // The second half kick of the step, fused with the sums to save a pass over the particles.
-      P.v[p] += (h / P.mass[p]) * f;
-      // Spheres: isotropic inertia, so d(omega)/dt = T / I in the world frame. Clumps will integrate the Euler
-      // equations in the body frame here (their inertia is not isotropic).
-      P.omega[p] += (h / P.inertia[p].x()) * t;
+    if (nt > 1) {
+#pragma omp barrier
+      for (std::size_t p = b; p < e; ++p)
+        if (first_i_[p] < b) sum_particle(p, kick);
     }
   }
 
@@ -414,7 +464,7 @@ void World::compute_forces(bool kick) {
     w.damping = 0.0;
     w.contacts = 0;
   }
-  for (std::size_t k = 0; k < npw; ++k) {
+  for (std::size_t k = 0; k < pw_.size(); ++k) {
     if (pw_.active[k] != 1) continue;
     Wall& w = walls[pw_.j[k]];
     w.force -= pw_.force[k];
@@ -429,12 +479,13 @@ double World::kick_drift() {
   const std::size_t n = particles.size();
   if (n == 0) return 0.0;
   double d2max = 0.0;
-  // Each thread takes one contiguous block, handed to the vectorised loop (world/integrate.cpp).
+  // Each thread takes one contiguous block, handed to the vectorised loop (world/integrate.cpp): the same block as in
+  // compute_forces, so that a particle's state stays in the cache of the core that uses it.
 #pragma omp parallel reduction(max : d2max) if (n > kParallelMin)
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    d2max = kick_drift_range(particles, x_ref_.data(), n * t / nt, n * (t + 1) / nt, 0.5 * dt_, dt_);
+    d2max = kick_drift_range(particles, x_ref_.data(), thread_split(t, nt), thread_split(t + 1, nt), 0.5 * dt_, dt_);
   }
   return d2max;
 }

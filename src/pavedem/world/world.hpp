@@ -103,6 +103,14 @@ class World {
   bool needs_rebuild(double d2max) const;
   /// Contact forces and per-particle sums; with `kick` the sums also apply the second half kick of the step.
   void compute_forces(bool kick);
+  /// First particle of thread s of nt in the step's parallel loops (s = nt: the particle count).
+  std::size_t thread_split(std::size_t s, std::size_t nt) const;
+  /// The particle contacts [a, end), each run of one batch family or one law to its kernel.
+  void pair_range(const PairBatch& batch, std::size_t a, std::size_t end) const;
+  /// The wall contacts [k0, k1).
+  void wall_range(std::size_t k0, std::size_t k1);
+  /// Particle p's force and torque from its contacts, gravity and damping; with `kick` also its second half kick.
+  void sum_particle(std::size_t p, bool kick);
   /// First half kick and drift of the step; returns the largest squared displacement since the last rebuild.
   double kick_drift();
   void update_servos();
@@ -122,6 +130,8 @@ class World {
   // Per particle, the particle contacts it takes part in: entry 2k (as i) or 2k+1 (as j), in contact order.
   std::vector<std::uint32_t> adj_start_, adj_;
   std::vector<std::uint32_t> wall_start_;  // per particle, its range in pw_ (sorted by particle)
+  std::vector<std::uint32_t> pp_start_;    // per particle, its contacts as i: a range of pp_ (sorted by (i, j))
+  std::vector<std::uint32_t> first_i_;     // per particle, the smallest i of its contacts (i, p), or p itself
   // State at the last rebuild, to decide the next one.
   std::vector<Vec3> x_ref_;
   std::vector<Vec3> wall_point_ref_;
