@@ -238,6 +238,15 @@ void World::rebuild_lists() {
   ++rebuilds_;
 }
 
+namespace {
+/// For a contact list sorted by its first particle `i`: start[p] is the first contact of particle p (n + 1 entries).
+void starts_by_particle(const std::vector<std::uint32_t>& i, std::size_t n, std::vector<std::uint32_t>& start) {
+  start.assign(n + 1, 0);
+  for (std::uint32_t p : i) ++start[p + 1];
+  for (std::size_t p = 0; p < n; ++p) start[p + 1] += start[p];
+}
+}  // namespace
+
 void World::build_adjacency() {
   const std::size_t n = particles.size();
   adj_start_.assign(n + 1, 0);
@@ -254,17 +263,13 @@ void World::build_adjacency() {
   }
   // pp_ is sorted by (i, j): particle p's contacts as i are [pp_start_[p], pp_start_[p + 1]). Its entries as j come
   // first in its adjacency, sorted by i: the first one names the smallest i it waits for (compute_forces).
-  pp_start_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < pp_.size(); ++k) ++pp_start_[pp_.i[k] + 1];
-  for (std::size_t p = 0; p < n; ++p) pp_start_[p + 1] += pp_start_[p];
+  starts_by_particle(pp_.i, n, pp_start_);
   first_i_.resize(n);
   for (std::size_t p = 0; p < n; ++p) {
     const bool as_j = adj_start_[p] < adj_start_[p + 1] && (adj_[adj_start_[p]] & 1u);
     first_i_[p] = as_j ? pp_.i[adj_[adj_start_[p]] >> 1] : static_cast<std::uint32_t>(p);
   }
-  wall_start_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < pw_.size(); ++k) ++wall_start_[pw_.i[k] + 1];
-  for (std::size_t p = 0; p < n; ++p) wall_start_[p + 1] += wall_start_[p];
+  starts_by_particle(pw_.i, n, wall_start_);  // pw_ is sorted by particle too
 }
 
 bool World::needs_rebuild(double d2max) const {
