@@ -15,6 +15,9 @@
 #   REV=HEAD         build that commit (git archive into build-bench-src/) instead of the working tree
 #   NO_BUILD=1       use the last build as it is (build-bench/, or build-bench-src/<REV>/build with REV)
 #   SEED=1           make_bed.py seed
+#   ROUNDS=1         run every code this many times, in turn (pavedem, LIGGGHTS, LAMMPS, YADE, pavedem, ...), and
+#                    report each code's best round, plus pavedem's ratio to each peer round by round: this VM's speed
+#                    drifts by 20-30 % between minutes, so one run of each code can land in a slow and a fast minute
 set -u -o pipefail
 
 if [ $# -ne 3 ]; then
@@ -30,6 +33,7 @@ THREADS=${THREADS:-"1 2"}
 CLI_DIFF=${CLI_DIFF:-1}
 SKIP=${SKIP:-}
 SEED=${SEED:-1}
+ROUNDS=${ROUNDS:-1}
 SCENE=$ROOT/bench/dense_bed/dense.toml
 WORK=$ROOT/bench/work/n${N}_s${SETTLE}_t${STEPS}
 DATE=$(date +%Y-%m-%d)
@@ -41,8 +45,9 @@ say() { echo "[run_peers] $*" >&2; }
 skipped() { [[ " $SKIP " == *" $1 "* ]]; }
 rss_kb() { awk -F': ' '/Maximum resident set size/ {print $2}' "$1"; }
 cpu_pct() { awk -F': ' '/Percent of CPU this job got/ {print $2}' "$1"; }
-# code threads particles steps seconds rss_kb kinetic_J note cpu%(whole process, from /usr/bin/time)
-row() { printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$@" >>"$ROWS"; }
+# code threads particles steps seconds rss_kb kinetic_J note cpu%(whole process, from /usr/bin/time), then the round
+ROUND=1
+row() { printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "$8" "${9:--}" "$ROUND" >>"$ROWS"; }
 
 [ -x /usr/bin/time ] || { echo "run_peers: /usr/bin/time is missing: apt-get install -y time" >&2; exit 1; }
 [ -x "$PY" ] || { echo "run_peers: $PY is missing" >&2; exit 1; }
@@ -83,6 +88,8 @@ say "bed: $N spheres, seed $SEED"
 "$PY" "$PEERS/make_bed.py" "$N" "$SEED" bed >&2 || exit 1
 BED_XYZ=$WORK/bed.xyz BED_DATA=$WORK/bed.data
 
+for ROUND in $(seq "$ROUNDS"); do
+((ROUNDS > 1)) && say "round $ROUND of $ROUNDS"
 # ---- pavedem, in-process driver: settle untimed, then time STEPS steps (like the peers' second `run`) ---------------
 if ! skipped pavedem; then
   for t in $THREADS; do
@@ -128,13 +135,13 @@ fi
 
 # ---- LIGGGHTS and LAMMPS: the second run's "Loop time" --------------------------------------------------------------
 loop_row() { # code log time_file
-  "$PY" - "$1" "$2" "$3" "$(rss_kb "$3")" "$(cpu_pct "$3")" <<'EOF'
+  "$PY" - "$1" "$2" "$3" "$(rss_kb "$3")" "$(cpu_pct "$3")" "$ROUND" <<'EOF'
 import re, sys
-code, log, _, rss, cpu = sys.argv[1:6]
+code, log, _, rss, cpu, rnd = sys.argv[1:7]
 text = open(log).read()
 loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
 if len(loops) < 2:
-    print("%s\t1\t-\t-\t-\t-\t-\tno second 'Loop time' in %s\t-" % (code, log)); sys.exit()
+    print("%s\t1\t-\t-\t-\t-\t-\tno second 'Loop time' in %s\t-\t%s" % (code, log, rnd)); sys.exit()
 sec, procs, steps, atoms = loops[-1]
 # Kinetic energy at the end: last thermo row of the timed run (LIGGGHTS: KinEng column; LAMMPS: TotEng, = KE here).
 ke = "-"
@@ -146,7 +153,7 @@ for line in block.splitlines():
     elif head and len(f) == len(head) and f[0].isdigit():
         col = "KinEng" if "KinEng" in head else ("TotEng" if "TotEng" in head else None)
         if col: ke = f[head.index(col)]
-print("%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s" % (code, procs, atoms, steps, sec, rss, ke, "Loop time of the 2nd run", cpu))
+print("%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s" % (code, procs, atoms, steps, sec, rss, ke, "Loop time of the 2nd run", cpu, rnd))
 EOF
 }
 run_lmp_like() { # code binary input
@@ -187,36 +194,67 @@ if ! skipped yade; then
   fi
 fi
 
+done
+
 # ---- the table ------------------------------------------------------------------------------------------------------
 CPU=$(lscpu | awk -F': +' '/^Model name/ {print $2; exit}')
 CORES=$(nproc)
 "$PY" - "$ROWS" "$RESULTS" "$N" "$SETTLE" "$STEPS" "$CPU" "$CORES" "$(date '+%Y-%m-%d %H:%M %Z')" \
-  "$STAMP" <<'EOF'
-import sys
-rows_file, out, n, settle, steps, cpu, cores, when, commit = sys.argv[1:10]
-rows = [(l.rstrip("\n").split("\t") + ["-"])[:9] for l in open(rows_file) if l.strip()]
+  "$STAMP" "$ROUNDS" <<'EOF'
+import statistics, sys
+rows_file, out, n, settle, steps, cpu, cores, when, commit, rounds = sys.argv[1:11]
+rounds = int(rounds)
+rows = [(l.rstrip("\n").split("\t") + ["-"] * 10)[:10] for l in open(rows_file) if l.strip()]
 def pps(r):
     try: return float(r[2]) * float(r[3]) / float(r[4])
     except (ValueError, ZeroDivisionError): return None
-ref = {r[1]: pps(r) for r in rows if r[0] == "pavedem"}
+# Each code and thread count: its best round.
+best, order = {}, []
+for r in rows:
+    k = (r[0], r[1])
+    if k not in best: order.append(k); best[k] = r
+    elif (pps(r) or 0) > (pps(best[k]) or 0): best[k] = r
+ref = {r[1]: pps(r) for k, r in best.items() if r[0] == "pavedem"}
 refs = sorted(k for k, v in ref.items() if v)
 head = ["code", "threads", "particles", "timed steps", "timed s", "particle-steps/s", "peak RSS MiB"] + \
        ["pavedem %st / code" % t for t in refs] + ["CPU %", "KE end J", "how timed"]
+if rounds > 1: head.insert(6, "rounds (particle-steps/s)")
 table = []
-for r in rows:
+for k in order:
+    r = best[k]
     p = pps(r)
     rss = "%.0f" % (float(r[5]) / 1024) if r[5] not in ("-", "") else "-"
     sec = "%.3f" % float(r[4]) if r[4] != "-" else "-"
     ke = "%.3e" % float(r[6]) if r[6] not in ("-", "") else "-"
     ratios = ["%.2f" % (ref[t] / p) if p else "-" for t in refs]
-    table.append([r[0], r[1], r[2], r[3], sec, "%.3e" % p if p else "-", rss] + ratios + [r[8] or "-", ke, r[7]])
+    line = [r[0], r[1], r[2], r[3], sec, "%.3e" % p if p else "-", rss] + ratios + [r[8] or "-", ke, r[7]]
+    if rounds > 1:
+        line.insert(6, " ".join("%.2e" % pps(x) if pps(x) else "-" for x in rows if (x[0], x[1]) == k))
+    table.append(line)
 md = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
 md += ["| " + " | ".join(t) + " |" for t in table]
+# Round by round: pavedem against each peer run in the same round, minutes apart.
+def in_round(code, threads, i):
+    v = [pps(x) for x in rows if x[0] == code and x[1] == threads and x[9] == str(i)]
+    return v[0] if v and v[0] else None
+per_round = []
+if rounds > 1:
+    peers = [k for k in order if k[0] not in ("pavedem", "pavedem-cli")]
+    pairs = [(("pavedem", t), pk) for t in refs for pk in peers]
+    if "1" in refs and "2" in refs: pairs.append((("pavedem", "2"), ("pavedem", "1")))
+    for a, b in pairs:
+        vals = [in_round(*a, i) / in_round(*b, i) for i in range(1, rounds + 1) if in_round(*a, i) and in_round(*b, i)]
+        if vals:
+            per_round.append("- %s %s thread(s) / %s %s thread(s), round by round: %s; median %.2f, lowest %.2f" % (
+                a[0], a[1], b[0], b[1], " ".join("%.2f" % v for v in vals), statistics.median(vals), min(vals)))
 text = "\n".join([
     "# Dense-bed benchmark, %s" % when, "",
     "N = %s spheres (d = 4 mm), %s settling steps untimed, %s timed steps, dt = 2e-6 s. Machine: %s, %s cores. "
-    "pavedem binary: %s." % (n, settle, steps, cpu, cores, commit), "",
+    "pavedem binary: %s.%s" % (n, settle, steps, cpu, cores, commit,
+        "" if rounds == 1 else " %d rounds, every code once per round in turn; the table shows each code's "
+        "best round, and its ratios are between best rounds." % rounds), "",
     *md, "",
+    *([*per_round, ""] if per_round else []),
     "particle-steps/s = particles x timed steps / timed seconds; ratios > 1: pavedem is faster. Peers run on one core.",
     "CPU %: CPU time / wall time of the whole process (settling included), from /usr/bin/time: below 100 x threads "
     "means the process waited for a core (the machine was shared).",
@@ -227,5 +265,6 @@ w = [max(len(x) for x in col) for col in zip(head, *table)]
 print()
 print("  ".join(h.ljust(k) for h, k in zip(head, w)))
 for t in table: print("  ".join(x.ljust(k) for x, k in zip(t, w)))
+for l in per_round: print(l)
 print("\nwritten to", out)
 EOF

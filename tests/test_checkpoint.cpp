@@ -65,7 +65,7 @@ void expect_identical(const World& a, const World& b) {
 }  // namespace
 
 TEST(Checkpoint, RestoredWorldContinuesBitForBitOnOneAndTwoThreads) {
-  const int saved = omp_get_max_threads();
+  const RestoreThreadCount restore;
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     World straight = make_world();
@@ -88,7 +88,6 @@ TEST(Checkpoint, RestoredWorldContinuesBitForBitOnOneAndTwoThreads) {
     EXPECT_GT(second.sorts(), 1u);
     expect_identical(straight, second);
   }
-  omp_set_num_threads(saved);
 }
 
 TEST(Checkpoint, DamagedImagesAreRefused) {

@@ -104,7 +104,7 @@ TEST(Determinism, FastPathEqualsBruteForceTwinBitForBit) {
 TEST(Determinism, OneTwoAndThreeThreadsGiveIdenticalResults) {
   // 1200 particles, not Morton-sorted (below sort_min_particles): many contacts (i, j) span two threads' ranges of
   // particles, so compute_forces defers many sums past its barrier; one thread takes two chunks of particles.
-  const int saved = omp_get_max_threads();
+  const RestoreThreadCount restore;
   omp_set_num_threads(1);
   World a = poured_bed(1200, NeighborMethod::Cells, 0.03);
   for (int s = 0; s < 4000; ++s) a.step();
@@ -121,7 +121,6 @@ TEST(Determinism, OneTwoAndThreeThreadsGiveIdenticalResults) {
     }
     for (std::size_t k = 0; k < a.walls.size(); ++k) ASSERT_EQ(a.walls[k].force, b.walls[k].force);
   }
-  omp_set_num_threads(saved);
 }
 
 TEST(Contacts, HistorySurvivesNeighbourListRebuilds) {

@@ -1,6 +1,8 @@
 // Small helpers for building worlds in tests without a scene file.
 #pragma once
 
+#include <omp.h>
+
 #include <cmath>
 #include <memory>
 
@@ -10,6 +12,13 @@
 #include "pavedem/world/world.hpp"
 
 namespace pavedem::test {
+
+/// Puts the OpenMP thread count back when the test leaves, also when an ASSERT returns early, so that the tests
+/// after it run on the default count.
+struct RestoreThreadCount {
+  int saved = omp_get_max_threads();
+  ~RestoreThreadCount() { omp_set_num_threads(saved); }
+};
 
 inline int add_material(World& w, const std::string& name, double rho, double E, double nu) {
   w.materials.push_back(Material{name, rho, E, nu});
