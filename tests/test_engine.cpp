@@ -123,6 +123,30 @@ TEST(Determinism, OneTwoAndThreeThreadsGiveIdenticalResults) {
   }
 }
 
+TEST(Determinism, AnyThreadSplitGivesIdenticalResults) {
+  // The threads' ranges follow timings (World::balance_threads); results must not. Three threads with fixed, very
+  // uneven shares (one thread with 5 %, one with 85 %), and unpinned again half way, against one thread.
+  const RestoreThreadCount restore;
+  omp_set_num_threads(1);
+  World a = poured_bed(1200, NeighborMethod::Cells, 0.03);
+  for (int s = 0; s < 3000; ++s) a.step();
+  ASSERT_GT(a.active_contacts(), 500u);
+  omp_set_num_threads(3);
+  for (const std::vector<double>& shares : {std::vector<double>{0.0, 0.05, 0.15, 1.0},
+                                            std::vector<double>{0.0, 0.85, 0.95, 1.0}}) {
+    World b = poured_bed(1200, NeighborMethod::Cells, 0.03);
+    b.pin_thread_shares(shares);
+    for (int s = 0; s < 1500; ++s) b.step();
+    b.pin_thread_shares({});
+    for (int s = 0; s < 1500; ++s) b.step();
+    for (std::size_t i = 0; i < a.particles.size(); ++i) {
+      ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << i << ", shares " << shares[1];
+      ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << i << ", shares " << shares[1];
+    }
+    for (std::size_t k = 0; k < a.walls.size(); ++k) ASSERT_EQ(a.walls[k].force, b.walls[k].force);
+  }
+}
+
 TEST(Contacts, HistorySurvivesNeighbourListRebuilds) {
   // A sphere rolling down a slope is held back by the static friction of its tangential spring. With a tiny skin
   // the contact list is rebuilt every few steps: if the spring were lost at a rebuild the sphere would slip and

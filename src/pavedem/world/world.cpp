@@ -270,6 +270,7 @@ void World::build_adjacency() {
     first_i_[p] = as_j ? pp_.i[adj_[adj_start_[p]] >> 1] : static_cast<std::uint32_t>(p);
   }
   starts_by_particle(pw_.i, n, wall_start_);  // pw_ is sorted by particle too
+  split_.clear();                              // the thread split follows the new lists (balance_threads)
 }
 
 bool World::needs_rebuild(double d2max) const {
@@ -404,21 +405,87 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
   }
 }
 
-std::size_t World::thread_split(std::size_t s, std::size_t nt) const {
-  // Where the running count of contacts (as i) plus particles crosses s / nt of the whole: one particle weighs about
-  // as much as one contact.
-  const std::size_t n = particles.size();
-  if (s == 0) return 0;
-  if (s >= nt) return n;
-  if (pp_start_.size() != n + 1) return n * s / nt;  // no lists for these particles yet
-  const std::size_t target = (pp_.size() + n) * s / nt;
+namespace {
+/// The first particle where the running count of contacts as i (pp_start) plus particles reaches `target`: one
+/// particle weighs about as much as one contact.
+std::size_t work_point(const std::vector<std::uint32_t>& pp_start, std::size_t n, std::size_t target) {
   std::size_t lo = 0, hi = n;
   while (lo < hi) {
     const std::size_t mid = (lo + hi) / 2;
-    if (pp_start_[mid] + mid < target) lo = mid + 1;
+    if (pp_start[mid] + mid < target) lo = mid + 1;
     else hi = mid;
   }
   return lo;
+}
+constexpr std::uint64_t kBalanceSteps = 64;
+}  // namespace
+
+std::size_t World::thread_split(std::size_t s, std::size_t nt) const {
+  const std::size_t n = particles.size();
+  if (s == 0) return 0;
+  if (s >= nt) return n;
+  if (split_.size() == nt + 1) return split_[s];
+  if (pp_start_.size() != n + 1) return n * s / nt;  // no lists for these particles yet
+  return work_point(pp_start_, n, (pp_.size() + n) * s / nt);
+}
+
+void World::pin_thread_shares(std::vector<double> cumulative) {
+  shares_pinned_ = !cumulative.empty();
+  thread_share_ = std::move(cumulative);
+  thread_clock_.assign(thread_share_.empty() ? 0 : thread_share_.size() - 1, ThreadClock{});
+  split_.clear();
+}
+
+void World::balance_threads() {
+  const std::size_t n = particles.size();
+  const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
+  if (n <= kParallelMin || nt < 2 || pp_start_.size() != n + 1) {
+    split_.clear();
+    return;
+  }
+  if (thread_share_.size() != nt + 1) {  // new thread count (or a pin for another one): even shares, fresh clocks
+    shares_pinned_ = false;
+    thread_share_.resize(nt + 1);
+    for (std::size_t t = 0; t <= nt; ++t) thread_share_[t] = static_cast<double>(t) / static_cast<double>(nt);
+    thread_clock_.assign(nt, ThreadClock{});
+    split_.clear();
+    last_balance_step_ = steps_;
+  }
+  if (!shares_pinned_ && steps_ >= last_balance_step_ + kBalanceSteps) {
+    // Each thread's speed in work units per second; its new share is halfway between the old one and the share that
+    // would have let all threads finish together, and never below a fifth of an even share.
+    std::vector<double> speed(nt);
+    double total = 0.0;
+    bool timed = true;
+    for (std::size_t t = 0; t < nt; ++t) {
+      timed = timed && thread_clock_[t].seconds > 0.0 && thread_clock_[t].work > 0.0;
+      speed[t] = timed ? thread_clock_[t].work / thread_clock_[t].seconds : 0.0;
+      total += speed[t];
+    }
+    if (timed) {
+      std::vector<double> f(nt);
+      double sum = 0.0;
+      for (std::size_t t = 0; t < nt; ++t) {
+        const double old = thread_share_[t + 1] - thread_share_[t];
+        f[t] = std::max(0.2 / static_cast<double>(nt), 0.5 * old + 0.5 * speed[t] / total);
+        sum += f[t];
+      }
+      for (std::size_t t = 0; t < nt; ++t) thread_share_[t + 1] = thread_share_[t] + f[t] / sum;
+      thread_share_[nt] = 1.0;
+      split_.clear();
+    }
+    thread_clock_.assign(nt, ThreadClock{});
+    last_balance_step_ = steps_;
+  }
+  if (split_.size() != nt + 1) {
+    split_.resize(nt + 1);
+    const double all = static_cast<double>(pp_.size() + n);
+    split_[0] = 0;
+    for (std::size_t t = 1; t < nt; ++t)
+      split_[t] = std::max(split_[t - 1],
+                           work_point(pp_start_, n, static_cast<std::size_t>(all * thread_share_[t])));
+    split_[nt] = n;
+  }
 }
 
 void World::compute_forces(bool kick) {
@@ -438,26 +505,51 @@ void World::compute_forces(bool kick) {
   // and then sums the chunk's particles, while their contacts are still in the cache: a particle p's contacts are
   // (i, p) with i <= p and (p, j), so once the chunk holding p is done, all of them are. Only a particle with a
   // contact (i, p) whose i lies in an earlier thread's range (kept per particle in first_i_) must wait for that
-  // thread: it is summed after the one barrier. Each contact and each sum does the same arithmetic in the same order
-  // as in any other split, so the result does not depend on the thread count. The sum also kicks the particle,
+  // thread: it is summed after the one barrier, by whichever thread the waiting particles are shared out to. Each
+  // contact and each sum does the same arithmetic in the same order as in any other split, so the result depends
+  // neither on the thread count nor on the split (balance_threads() moves it by timings). The sum also kicks the particle,
   // which is safe: later chunks, and other threads before the barrier, read only particles not yet summed.
   constexpr std::size_t kChunk = 1024;
+  balance_threads();
+  if (deferred_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+    deferred_.resize(static_cast<std::size_t>(omp_get_max_threads()));
 #pragma omp parallel if (n > kParallelMin)
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t b = thread_split(t, nt), e = thread_split(t + 1, nt);
+    const double start = omp_get_wtime();
+    std::vector<std::uint32_t>& waiting = deferred_[t];
+    waiting.clear();
     for (std::size_t p0 = b; p0 < e; p0 += kChunk) {
       const std::size_t p1 = std::min(e, p0 + kChunk);
       pair_range(batch, pp_start_[p0], pp_start_[p1]);
       wall_range(wall_start_[p0], wall_start_[p1]);
-      for (std::size_t p = p0; p < p1; ++p)
+      for (std::size_t p = p0; p < p1; ++p) {
         if (first_i_[p] >= b) sum_particle(p, kick);
+        else waiting.push_back(static_cast<std::uint32_t>(p));
+      }
+    }
+    if (thread_clock_.size() == nt && split_.size() == nt + 1) {  // timings for balance_threads(), never results
+      thread_clock_[t].seconds += omp_get_wtime() - start;
+      thread_clock_[t].work += static_cast<double>(pp_start_[e] - pp_start_[b] + (e - b));
     }
     if (nt > 1) {
 #pragma omp barrier
-      for (std::size_t p = b; p < e; ++p)
-        if (first_i_[p] < b) sum_particle(p, kick);
+      // The waiting particles of all threads, shared out evenly: thread 0 has none of its own, and every contact is
+      // done now, so any thread may sum any of them.
+      std::size_t all = 0;
+      for (std::size_t u = 0; u < nt; ++u) all += deferred_[u].size();
+      std::size_t k0 = all * t / nt, k1 = all * (t + 1) / nt;
+      for (std::size_t u = 0; u < nt && k0 < k1; ++u) {
+        const std::size_t m = deferred_[u].size();
+        if (k0 < m) {
+          const std::size_t stop = std::min(k1, m);
+          for (std::size_t k = k0; k < stop; ++k) sum_particle(deferred_[u][k], kick);
+        }
+        k0 = k0 >= m ? k0 - m : 0;
+        k1 = k1 >= m ? k1 - m : 0;
+      }
     }
   }
 

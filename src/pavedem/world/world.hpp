@@ -67,6 +67,9 @@ class World {
   /// two materials and the largest particle radius (ContactLaw::prepare). Part of initialize() and restore_state().
   void prepare_laws();
   void step();
+  /// For tests: fixes the threads' cumulative shares of the work (nt + 1 values from 0 to 1, for nt threads) instead
+  /// of adapting them to timings; an empty vector adapts again. Results must not change (World::balance_threads).
+  void pin_thread_shares(std::vector<double> cumulative);
 
   double time() const { return time_; }
   double dt() const { return dt_; }
@@ -103,8 +106,14 @@ class World {
   bool needs_rebuild(double d2max) const;
   /// Contact forces and per-particle sums; with `kick` the sums also apply the second half kick of the step.
   void compute_forces(bool kick);
-  /// First particle of thread s of nt in the step's parallel loops (s = nt: the particle count).
+  /// First particle of thread s of nt in the step's parallel loops (s = nt: the particle count): the cached split
+  /// of balance_threads() when it was made for nt threads, else an even split by contacts and particles.
   std::size_t thread_split(std::size_t s, std::size_t nt) const;
+  /// Before a parallel region (serially): every kBalanceSteps steps, moves each thread's share of the work towards
+  /// what it did per second in the force phase since the last time, and recomputes the split after a rebuild.
+  /// Results do not depend on the split (every contact and sum does the same arithmetic in the same order), so
+  /// timings may steer it: on a VM whose two cores run at different speeds, static halves leave the fast one waiting.
+  void balance_threads();
   /// The particle contacts [a, end), each run of one batch family or one law to its kernel.
   void pair_range(const PairBatch& batch, std::size_t a, std::size_t end) const;
   /// The wall contacts [k0, k1).
@@ -132,6 +141,18 @@ class World {
   std::vector<std::uint32_t> wall_start_;  // per particle, its range in pw_ (sorted by particle)
   std::vector<std::uint32_t> pp_start_;    // per particle, its contacts as i: a range of pp_ (sorted by (i, j))
   std::vector<std::uint32_t> first_i_;     // per particle, the smallest i of its contacts (i, p), or p itself
+  // Thread balance (balance_threads): cumulative work shares (nt + 1, from 0 to 1), the split they give (nt + 1
+  // particles, empty when stale), and per thread the seconds and work units (contacts as i plus particles) of its
+  // force phase since the last rebalance, one cache line each.
+  struct alignas(64) ThreadClock {
+    double seconds = 0.0, work = 0.0;
+  };
+  std::vector<std::vector<std::uint32_t>> deferred_;  // per thread, its particles summed after the barrier
+  std::vector<double> thread_share_;
+  std::vector<std::size_t> split_;
+  std::vector<ThreadClock> thread_clock_;
+  std::uint64_t last_balance_step_ = 0;
+  bool shares_pinned_ = false;
   // State at the last rebuild, to decide the next one.
   std::vector<Vec3> x_ref_;
   std::vector<Vec3> wall_point_ref_;
