@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <string>
+
 #include "pavedem/scenario/fill.hpp"
 #include "util.hpp"
 #include "pavedem/contact/hertz_mindlin.hpp"
@@ -52,6 +54,16 @@ World poured_bed(std::size_t n, NeighborMethod method, double height = 0.025) {
   return w;
 }
 
+/// Positions, velocities, spins and wall forces of two runs of the same scene, bit for bit (`what` names the run).
+void expect_bit_identical(const World& a, const World& b, const std::string& what) {
+  for (std::size_t i = 0; i < a.particles.size(); ++i) {
+    ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << i << ", " << what;
+    ASSERT_EQ(a.particles.v[i], b.particles.v[i]) << i << ", " << what;
+    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << i << ", " << what;
+  }
+  for (std::size_t k = 0; k < a.walls.size(); ++k) ASSERT_EQ(a.walls[k].force, b.walls[k].force) << what;
+}
+
 }  // namespace
 
 TEST(Neighbor, CellListsFindExactlyTheBruteForcePairs) {
@@ -95,10 +107,7 @@ TEST(Determinism, FastPathEqualsBruteForceTwinBitForBit) {
   World a = poured_bed(300, NeighborMethod::Cells, 0.012), b = poured_bed(300, NeighborMethod::Brute, 0.012);
   for (int s = 0; s < 4000; ++s) a.step(), b.step();
   ASSERT_GT(a.active_contacts(), 100u);
-  for (std::size_t i = 0; i < a.particles.size(); ++i) {
-    ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << i;
-    ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << i;
-  }
+  expect_bit_identical(a, b, "cells against brute force");
 }
 
 TEST(Determinism, OneTwoAndThreeThreadsGiveIdenticalResults) {
@@ -114,12 +123,7 @@ TEST(Determinism, OneTwoAndThreeThreadsGiveIdenticalResults) {
     World b = poured_bed(1200, NeighborMethod::Cells, 0.03);
     for (int s = 0; s < 4000; ++s) b.step();
     EXPECT_EQ(a.rebuilds(), b.rebuilds()) << threads << " threads";
-    for (std::size_t i = 0; i < a.particles.size(); ++i) {
-      ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << i << ", " << threads << " threads";
-      ASSERT_EQ(a.particles.v[i], b.particles.v[i]) << i << ", " << threads << " threads";
-      ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << i << ", " << threads << " threads";
-    }
-    for (std::size_t k = 0; k < a.walls.size(); ++k) ASSERT_EQ(a.walls[k].force, b.walls[k].force);
+    expect_bit_identical(a, b, std::to_string(threads) + " threads");
   }
 }
 
@@ -139,11 +143,7 @@ TEST(Determinism, AnyThreadSplitGivesIdenticalResults) {
     for (int s = 0; s < 1500; ++s) b.step();
     b.pin_thread_shares({});
     for (int s = 0; s < 1500; ++s) b.step();
-    for (std::size_t i = 0; i < a.particles.size(); ++i) {
-      ASSERT_EQ(a.particles.x[i], b.particles.x[i]) << i << ", shares " << shares[1];
-      ASSERT_EQ(a.particles.omega[i], b.particles.omega[i]) << i << ", shares " << shares[1];
-    }
-    for (std::size_t k = 0; k < a.walls.size(); ++k) ASSERT_EQ(a.walls[k].force, b.walls[k].force);
+    expect_bit_identical(a, b, "3 threads, first share " + std::to_string(shares[1]));
   }
 }
 
