@@ -64,6 +64,19 @@ void expect_bit_identical(const World& a, const World& b, const std::string& wha
   for (std::size_t k = 0; k < a.walls.size(); ++k) ASSERT_EQ(a.walls[k].force, b.walls[k].force) << what;
 }
 
+/// The 1200-particle bed of the thread tests after `steps` steps on `threads` threads; with `shares`, those
+/// thread shares are pinned for the first half of the run and adapt again for the second.
+World threads_bed(int threads, int steps, const std::vector<double>& shares = {}) {
+  omp_set_num_threads(threads);
+  World w = poured_bed(1200, NeighborMethod::Cells, 0.03);
+  w.pin_thread_shares(shares);
+  for (int s = 0; s < steps; ++s) {
+    if (s == steps / 2) w.pin_thread_shares({});
+    w.step();
+  }
+  return w;
+}
+
 }  // namespace
 
 TEST(Neighbor, CellListsFindExactlyTheBruteForcePairs) {
@@ -114,14 +127,10 @@ TEST(Determinism, OneTwoAndThreeThreadsGiveIdenticalResults) {
   // 1200 particles, not Morton-sorted (below sort_min_particles): many contacts (i, j) span two threads' ranges of
   // particles, so compute_forces defers many sums past its barrier; one thread takes two chunks of particles.
   const RestoreThreadCount restore;
-  omp_set_num_threads(1);
-  World a = poured_bed(1200, NeighborMethod::Cells, 0.03);
-  for (int s = 0; s < 4000; ++s) a.step();
+  const World a = threads_bed(1, 4000);
   ASSERT_GT(a.active_contacts(), 500u);
   for (int threads : {2, 3}) {
-    omp_set_num_threads(threads);
-    World b = poured_bed(1200, NeighborMethod::Cells, 0.03);
-    for (int s = 0; s < 4000; ++s) b.step();
+    const World b = threads_bed(threads, 4000);
     EXPECT_EQ(a.rebuilds(), b.rebuilds()) << threads << " threads";
     expect_bit_identical(a, b, std::to_string(threads) + " threads");
   }
@@ -131,18 +140,11 @@ TEST(Determinism, AnyThreadSplitGivesIdenticalResults) {
   // The threads' ranges follow timings (World::balance_threads); results must not. Three threads with fixed, very
   // uneven shares (one thread with 5 %, one with 85 %), and unpinned again half way, against one thread.
   const RestoreThreadCount restore;
-  omp_set_num_threads(1);
-  World a = poured_bed(1200, NeighborMethod::Cells, 0.03);
-  for (int s = 0; s < 3000; ++s) a.step();
+  const World a = threads_bed(1, 3000);
   ASSERT_GT(a.active_contacts(), 500u);
-  omp_set_num_threads(3);
   for (const std::vector<double>& shares : {std::vector<double>{0.0, 0.05, 0.15, 1.0},
                                             std::vector<double>{0.0, 0.85, 0.95, 1.0}}) {
-    World b = poured_bed(1200, NeighborMethod::Cells, 0.03);
-    b.pin_thread_shares(shares);
-    for (int s = 0; s < 1500; ++s) b.step();
-    b.pin_thread_shares({});
-    for (int s = 0; s < 1500; ++s) b.step();
+    const World b = threads_bed(3, 3000, shares);
     expect_bit_identical(a, b, "3 threads, first share " + std::to_string(shares[1]));
   }
 }
