@@ -240,6 +240,10 @@ TEST(Gyratory, BadMixAndSensorsAreRefusedWithKeyAndReason) {
   e = error_of("mass = 0.08", "mass = 1.0");
   EXPECT_NE(e.find("mix.mass"), std::string::npos) << e;
   EXPECT_NE(e.find("cannot fit"), std::string::npos) << e;
+  // More lifts than the loose column has room for: lifts thinner than the largest stone overlap their neighbours.
+  e = error_of("layers = 8\n", "layers = 8\nlifts = 40\n");
+  EXPECT_NE(e.find("could place only"), std::string::npos) << e;
+  EXPECT_NE(e.find("fewer gyratory.lifts"), std::string::npos) << e;
 }
 
 }  // namespace

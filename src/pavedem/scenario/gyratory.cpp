@@ -102,10 +102,18 @@ void GyratoryCompactor::build(World& world, std::uint64_t seed) {
       region.height = dmax;
     }
     const std::vector<Vec3> pos = random_fill(region, radii, P.x, P.radius, rng, 20000);
-    if (pos.size() < radii.size())
-      throw InputError(fmt::format("could place only {} of the {} spheres of lift {} in the loose column ({:.4g} m "
-                                   "tall at a solid fraction of {:.2f}): lower gyratory.loose_fraction",
-                                   pos.size(), radii.size(), lift, loose_height, s.loose_fraction));
+    if (pos.size() < radii.size()) {
+      const std::string widened =
+          region.height > z1 - z0
+              ? fmt::format(", or use fewer gyratory.lifts (each lift's slice, {:.4g} m, is widened to the largest "
+                            "particle's {:.4g} m, sensors included, into the lifts next to it)",
+                            z1 - z0, dmax)
+              : "";
+      throw InputError(fmt::format(
+          "could place only {} of the {} spheres of lift {} in the loose column ({:.4g} m tall at a solid fraction of "
+          "{:.2f}): lower gyratory.loose_fraction{}",
+          pos.size(), radii.size(), lift, loose_height, s.loose_fraction, widened));
+    }
     for (std::size_t k = 0; k < pos.size(); ++k) {
       const int mat = groups.size() > 0 && !spheres.group_coarse[group[k]] ? fines_material : aggregate_material;
       P.add_sphere(pos[k], radii[k], world.materials[mat].density, mat);
