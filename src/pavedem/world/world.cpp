@@ -454,23 +454,26 @@ void World::balance_threads() {
   if (!shares_pinned_ && steps_ >= last_balance_step_ + kBalanceSteps) {
     // Each thread's speed in work units per second; its new share is halfway between the old one and the share that
     // would have let all threads finish together, and never below a fifth of an even share.
-    std::vector<double> speed(nt);
-    double total = 0.0;
+    // No allocation: the new shares are computed twice, once for their sum and once to be stored.
     bool timed = true;
-    for (std::size_t t = 0; t < nt; ++t) {
-      timed = timed && thread_clock_[t].seconds > 0.0 && thread_clock_[t].work > 0.0;
-      speed[t] = timed ? thread_clock_[t].work / thread_clock_[t].seconds : 0.0;
-      total += speed[t];
+    double total = 0.0;
+    for (const ThreadClock& c : thread_clock_) {
+      timed = timed && c.seconds > 0.0 && c.work > 0.0;
+      if (timed) total += c.work / c.seconds;
     }
     if (timed) {
-      std::vector<double> f(nt);
+      const auto share = [&](std::size_t t, double old) {
+        const ThreadClock& c = thread_clock_[t];
+        return std::max(0.2 / static_cast<double>(nt), 0.5 * old + 0.5 * c.work / c.seconds / total);
+      };
       double sum = 0.0;
+      for (std::size_t t = 0; t < nt; ++t) sum += share(t, thread_share_[t + 1] - thread_share_[t]);
+      double old_lo = 0.0;  // the old thread_share_[t], overwritten in the previous pass of the loop
       for (std::size_t t = 0; t < nt; ++t) {
-        const double old = thread_share_[t + 1] - thread_share_[t];
-        f[t] = std::max(0.2 / static_cast<double>(nt), 0.5 * old + 0.5 * speed[t] / total);
-        sum += f[t];
+        const double old_hi = thread_share_[t + 1];
+        thread_share_[t + 1] = thread_share_[t] + share(t, old_hi - old_lo) / sum;
+        old_lo = old_hi;
       }
-      for (std::size_t t = 0; t < nt; ++t) thread_share_[t + 1] = thread_share_[t] + f[t] / sum;
       thread_share_[nt] = 1.0;
       split_.clear();
     }
@@ -507,8 +510,8 @@ void World::compute_forces(bool kick) {
   // contact (i, p) whose i lies in an earlier thread's range (kept per particle in first_i_) must wait for that
   // thread: it is summed after the one barrier, by whichever thread the waiting particles are shared out to. Each
   // contact and each sum does the same arithmetic in the same order as in any other split, so the result depends
-  // neither on the thread count nor on the split (balance_threads() moves it by timings). The sum also kicks the particle,
-  // which is safe: later chunks, and other threads before the barrier, read only particles not yet summed.
+  // neither on the thread count nor on the split (balance_threads() moves it by timings). The sum also kicks the
+  // particle, which is safe: later chunks, and other threads before the barrier, read only particles not yet summed.
   constexpr std::size_t kChunk = 1024;
   balance_threads();
   if (deferred_.size() < static_cast<std::size_t>(omp_get_max_threads()))
