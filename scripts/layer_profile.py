@@ -14,13 +14,14 @@ RUN is the output folder of a gyratory `pavedem run`. Prints
 """
 import argparse
 import base64
-import csv
 import re
 import struct
 import sys
 from pathlib import Path
 
 import numpy as np
+
+from plot_gyratory import half_means, rows
 
 TYPES = {"Float64": "<f8", "Float32": "<f4", "Int64": "<i8", "Int32": "<i4", "UInt8": "u1"}
 
@@ -49,7 +50,7 @@ def layer_table(run, g0, g1):
     if not path.exists():
         sys.exit(f"{path}: missing (a gyratory run writes it at [gyratory] layers_at)")
     by_g = {}
-    for r in csv.DictReader(open(path)):
+    for r in rows(path):
         by_g.setdefault(int(r["gyration"]), []).append((int(r["layer"]), float(r["packing_fraction"])))
     gs = sorted(by_g)
     g0 = gs[0] if g0 is None else g0
@@ -63,10 +64,8 @@ def layer_table(run, g0, g1):
     print("layer  packing %-5d  packing %-5d  gain" % (g0, g1))
     for k, (x, y) in enumerate(zip(a, b)):
         print("%5d  %13.4f  %13.4f  %+.4f" % (k, x, y, y - x))
-    inner_a, inner_b = a[1:-1], b[1:-1]
-    h = len(inner_a) // 2
-    lo = np.mean(inner_b[:h]) - np.mean(inner_a[:h])
-    up = np.mean(inner_b[h:]) - np.mean(inner_a[h:])
+    (lo_a, up_a), (lo_b, up_b) = half_means(a), half_means(b)
+    lo, up = lo_b - lo_a, up_b - up_a
     print("mean gain without the outermost layers: lower half %+.4f, upper half %+.4f" % (lo, up))
     return g0, g1
 
