@@ -9,7 +9,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -17,6 +16,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <ctime>
 #include <typeinfo>
 #include <vector>
 
@@ -29,7 +29,17 @@ using pavedem::InputError;
 using pavedem::io::load_scene;
 
 const fs::path kCorpus = fs::path(PAVEDEM_SOURCE_DIR) / "tests" / "data" / "bad_inputs";
-constexpr double kSeconds = 1.0;  // each input must be refused well within this (they take milliseconds)
+// Each input must be refused well within this much CPU time (they take milliseconds; the million bad lines a quarter
+// of a second): a guard against quadratic or runaway parsing, not a speed target. It is the thread's CPU time, not
+// the wall clock, so that a machine busy with other work (a parallel ctest, a benchmark) does not fail it.
+constexpr double kSeconds = 1.0;
+
+/// CPU time of the calling thread, s.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 const std::string kHead = R"([simulation]
 duration = 0.01
@@ -121,9 +131,9 @@ class BadInputs : public ::testing::Test {
   }
 
   /// Loads `scene` (with `overrides`) and returns the InputError's message; any other outcome fails the test
-  /// (labelled `what`). The load must take less than kSeconds.
+  /// (labelled `what`). The load must take less than kSeconds of CPU time.
   std::string refuse(const std::string& what, const std::string& scene, const std::vector<std::string>& overrides = {}) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_seconds();
     std::string msg;
     try {
       load_scene(scene, overrides);
@@ -135,8 +145,8 @@ class BadInputs : public ::testing::Test {
     } catch (...) {
       ADD_FAILURE() << what << ": a non-standard exception instead of an InputError";
     }
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(s, kSeconds) << what << ": took " << s << " s";
+    const double s = cpu_seconds() - t0;
+    EXPECT_LT(s, kSeconds) << what << ": took " << s << " s of CPU time";
     return msg;
   }
 
@@ -191,7 +201,7 @@ TEST_F(BadInputs, OverridesAreRefusedNamingTheScene) {
 TEST_F(BadInputs, OnceUndefinedNowLoad) {
   for (const auto& e : fs::directory_iterator(kCorpus / "loads")) {
     if (e.path().extension() != ".toml") continue;
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_seconds();
     try {
       const auto s = load_scene(e.path().string());
       EXPECT_GT(s.world.particles.size(), 0u) << e.path().filename();
@@ -200,8 +210,7 @@ TEST_F(BadInputs, OnceUndefinedNowLoad) {
     } catch (const std::exception& ex) {
       ADD_FAILURE() << e.path().filename() << ": " << ex.what();
     }
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), kSeconds)
-        << e.path().filename();
+    EXPECT_LT(cpu_seconds() - t0, kSeconds) << e.path().filename();
   }
 }
 
