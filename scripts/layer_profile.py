@@ -1,16 +1,19 @@
 #!/usr/bin/env python3
 """Where a gyratory specimen compacts, and whether its particles sift (docs/validation.md, "Top and bottom").
 
-    /usr/bin/python3 scripts/layer_profile.py RUN [--from G0] [--to G1]
+    /usr/bin/python3 scripts/layer_profile.py RUN [--from G0] [--to G1] [--plot PNG]
 
 RUN is the output folder of a gyratory `pavedem run`. Prints
   1. from layers.csv: each layer's packing fraction at gyrations G0 and G1 (default: the first and the last listed)
      and its gain, bottom layer first, and the mean gains of the lower and upper halves without the two outermost
      layers (as docs/validation.md quotes them);
-  2. from the particle snapshots gyration_<G>.vtp nearest to G0 and G1: per material, and within a material per half
+  2. from the particle snapshots gyration_<G>.vtp nearest to G0 and G1 (G = -1: gyration_settled.vtp, the settled
+     specimen before loading, when the run wrote it): per material, and within a material per half
      of its radius range, the mean height of its particles as a fraction of the specimen's height (0 at the lowest
      particle centre, 1 at the highest) at both gyrations. A class that sinks while others rise is sifting down
      through the skeleton. Sensor particles are left out.
+With --plot, also draws every layer's packing fraction against its height (as a fraction of the specimen's) for
+each gyration layers.csv holds (-1: the settled specimen, before loading) into PNG.
 """
 import argparse
 import base64
@@ -21,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from plot_gyratory import half_means, rows
+from plot_gyratory import half_means, plt, rows
 
 TYPES = {"Float64": "<f8", "Float32": "<f4", "Int64": "<i8", "Int32": "<i4", "UInt8": "u1"}
 
@@ -71,6 +74,8 @@ def layer_table(run, g0, g1):
 
 
 def snapshot(run, g):
+    if g < 0 and (run / "gyration_settled.vtp").exists():  # the settled specimen ([gyratory] vtk_at = [-1, ...])
+        return run / "gyration_settled.vtp"
     files = sorted(run.glob("gyration_[0-9]*.vtp"))
     if not files:
         sys.exit(f"{run}: no gyration_<N>.vtp snapshots (set [gyratory] vtk_at)")
@@ -104,16 +109,38 @@ def sifting(run, g0, g1):
                 m, r0 * 1e3, r1 * 1e3, s.sum(), ha[s].mean(), hb[s].mean(), (hb - ha)[s].mean()))
 
 
+def plot_profiles(run, png):
+    by_g = {}
+    for r in rows(run / "layers.csv"):
+        by_g.setdefault(int(r["gyration"]), []).append((int(r["layer"]), float(r["packing_fraction"])))
+    fig, ax = plt.subplots(figsize=(5, 5))
+    for g, v in sorted(by_g.items()):
+        pf = np.array([p for _, p in sorted(v)])
+        z = (np.arange(len(pf)) + 0.5) / len(pf)
+        ax.plot(pf, z, "o-" if g < 0 else "-", ms=3, label="settled (before loading)" if g < 0 else f"gyration {g}")
+    ax.set_xlabel("packing fraction of the layer")
+    ax.set_ylabel("height of the layer / height of the specimen")
+    ax.set_title(run.name)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    print(f"\nwritten {png}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run", type=Path)
     ap.add_argument("--from", dest="g0", type=int, default=None)
     ap.add_argument("--to", dest="g1", type=int, default=None)
+    ap.add_argument("--plot", type=Path, default=None, help="draw the layers' packing profiles into this PNG")
     args = ap.parse_args()
     if not args.run.is_dir():
         sys.exit(f"{args.run}: not a folder")
     g0, g1 = layer_table(args.run, args.g0, args.g1)
     sifting(args.run, g0, g1)
+    if args.plot:
+        plot_profiles(args.run, args.plot)
 
 
 if __name__ == "__main__":

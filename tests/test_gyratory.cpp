@@ -2,11 +2,14 @@
 // through the command's run loop (files, trends, thread-count independence).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
+
+#include <fmt/format.h>
 
 #include "pavedem/io/run.hpp"
 #include "pavedem/io/scene.hpp"
@@ -82,6 +85,45 @@ TEST(Gyration, WallVelocityIsTheRigidVelocityOfEachPoint) {
   }
 }
 
+TEST(Gyration, FollowingPlateStaysOnTheMouldAxisWithItsRigidVelocity) {
+  // A plate inside the gyrating mould (MotionComponent::Kind::Follow) is carried sideways so that its point stays
+  // on the mould's tilted axis at its height, also while a servo (here a steady descent) moves it, during the angle
+  // ramp and after it; its velocity is the time derivative of its point (friction on the plate depends on it), and
+  // it neither turns nor tilts.
+  for (double ramp : {0.0, 0.25}) {
+    Wall mould = gyrating_mould(ramp);
+    Wall plate;
+    plate.shape = WallShape::Plane;
+    plate.point0 = plate.point = Vec3(0.0, 0.0, 0.13);
+    plate.axis0 = plate.axis = -Vec3::UnitZ();
+    MotionComponent down;
+    down.kind = MotionComponent::Kind::Velocity;
+    down.velocity = Vec3(0.0, 0.0, -0.02);
+    plate.motion.components.push_back(down);
+    MotionComponent follow = mould.motion.components[0];
+    follow.kind = MotionComponent::Kind::Follow;
+    plate.motion.components.push_back(follow);
+    const double h = 1e-6;
+    for (double t : {0.05, 0.12, 0.2, 0.34, 0.5}) {
+      mould.update_pose(t);
+      plate.update_pose(t);
+      const Vec3 pivot(0.0, 0.0, 0.06);
+      const double z = 0.13 - 0.02 * t;
+      EXPECT_NEAR(plate.point.z(), z, 1e-15) << t;
+      const Vec3 on_axis = pivot + mould.axis * ((z - pivot.z()) / mould.axis.z());
+      EXPECT_NEAR((plate.point - on_axis).norm(), 0.0, 1e-15) << "ramp " << ramp << " t " << t;
+      // Off the vertical by (z - z_pivot) tan(theta), theta ramped.
+      const double theta = t < 0.1 ? 0.0 : 1.25 * kPi / 180.0 * (ramp > 0.0 ? std::min(1.0, (t - 0.1) / ramp) : 1.0);
+      EXPECT_NEAR(std::hypot(plate.point.x(), plate.point.y()), (z - pivot.z()) * std::tan(theta), 1e-15) << t;
+      const Vec3 fd = (material_point(plate, Vec3::Zero(), t + h) - material_point(plate, Vec3::Zero(), t - h)) / (2.0 * h);
+      plate.update_pose(t);
+      EXPECT_NEAR((plate.velocity - fd).norm(), 0.0, 1e-7 * (1.0 + fd.norm())) << "ramp " << ramp << " t " << t;
+      EXPECT_EQ(plate.omega, Vec3::Zero());
+      EXPECT_EQ(plate.axis, -Vec3::UnitZ());
+    }
+  }
+}
+
 // ---- a small specimen through the run loop ----------------------------------------------------------------------
 
 const char* kScene = R"(
@@ -130,8 +172,8 @@ settle_min = 0.02
 settle_max = 0.15
 pressure_ramp = 0.02
 layers = 8
-layers_at = [0, 4]
-vtk_at = [4]
+layers_at = [-1, 0, 4]
+vtk_at = [-1, 4]
 [[sensor]]
 name = "s"
 diameter = 0.01
@@ -187,12 +229,25 @@ TEST(Gyratory, SmallSpecimenCompactsAndWritesItsFiles) {
   EXPECT_NE(summary.find("\"volumetric_method\": \"coarse_estimate\""), std::string::npos);
   EXPECT_NE(summary.find("\"N_des\""), std::string::npos);
   const auto layers = read_csv(dir / "layers.csv");
-  ASSERT_EQ(layers.size(), 1u + 2u * 8u);
+  ASSERT_EQ(layers.size(), 1u + 3u * 8u);
+  double mean_settled = 0.0, mean_g0 = 0.0;
   for (std::size_t k = 1; k < layers.size(); ++k) {
     const double pf = std::stod(layers[k][3]);
     EXPECT_GE(pf, 0.0);
     EXPECT_LT(pf, 0.8);
+    // Layers of the settled specimen first (gyration -1, up to the top of its highest particle), then of gyration 0.
+    EXPECT_EQ(layers[k][0], k <= 8 ? "-1" : k <= 16 ? "0" : "4");
+    if (k <= 8) mean_settled += pf / 8.0;
+    else if (k <= 16) mean_g0 += pf / 8.0;
   }
+  // Layer heights: the settled specimen is taller than the loaded one, and loading packs it closer.
+  EXPECT_GT(std::stod(layers[8][2]), std::stod(layers[16][2]));
+  EXPECT_LT(mean_settled, mean_g0);
+  EXPECT_GT(mean_settled, 0.4);
+  EXPECT_TRUE(fs::exists(dir / "gyration_settled.vtp"));
+  EXPECT_TRUE(fs::exists(dir / "contacts_gsettled.csv"));
+  EXPECT_NE(slurp(dir / "gyrations.pvd").find("timestep=\"-1\" group=\"\" part=\"0\" file=\"gyration_settled.vtp\""), std::string::npos)
+      << slurp(dir / "gyrations.pvd");
   const auto s = read_csv(dir / "sensors.csv");
   ASSERT_GT(s.size(), 10u);
   EXPECT_EQ(s[0].size(), 14u);
@@ -203,12 +258,61 @@ TEST(Gyratory, SmallSpecimenCompactsAndWritesItsFiles) {
   EXPECT_GT(std::stod(s.back()[13]), 50.0);
   EXPECT_TRUE(fs::exists(dir / "gyration_000004.vtp"));
   EXPECT_TRUE(fs::exists(dir / "gyrations.pvd"));
+  // The plates are carried with the mould's axis (plates = "follow"): at the end both lie on the tilted axis
+  // through the pivot (the top plate's height at the start of gyrating), so their sideways offsets differ by the
+  // height between them times tan(angle); the mould's axis at the top plate's height is off the vertical too.
+  {
+    const auto w = read_csv(dir / "walls.csv");
+    std::vector<std::string> bottom, top;
+    for (const auto& r : w)
+      if (r[1] == "bottom") bottom = r;
+      else if (r[1] == "top") top = r;
+    ASSERT_FALSE(bottom.empty());
+    ASSERT_FALSE(top.empty());
+    ASSERT_EQ(bottom[0], top[0]) << "the same time";
+    const double rb = std::hypot(std::stod(bottom[5]), std::stod(bottom[6]));
+    const double rt = std::hypot(std::stod(top[5]), std::stod(top[6]));
+    const double h = std::stod(top[7]) - std::stod(bottom[7]);
+    EXPECT_NEAR(rb - rt, h * std::tan(1.25 * kPi / 180.0), 1e-8);
+    EXPECT_GT(rb, 0.9 * h * std::tan(1.25 * kPi / 180.0));
+  }
   // Thread count does not change the files.
   const fs::path two = run_small("b", 2);
   for (const char* f : {"gyrations.csv", "layers.csv", "sensors.csv", "walls.csv"})
     EXPECT_EQ(slurp(dir / f), slurp(two / f)) << f;
   fs::remove_all(dir);
   fs::remove_all(two);
+}
+
+TEST(Gyratory, PlatesFollowTheMouldUnlessFixed) {
+  using K = MotionComponent::Kind;
+  for (const char* plates : {"", "follow", "fixed"}) {
+    std::string text = kScene;
+    if (*plates) text.replace(text.find("[gyratory]\n"), 11, fmt::format("[gyratory]\nplates = \"{}\"\n", plates));
+    const io::Scene scene = io::load_scene("small.toml", {}, &text);
+    const bool follow = std::string(plates) != "fixed";
+    int found = 0;
+    for (const Wall& w : scene.world.walls) {
+      if (w.name != "bottom" && w.name != "top") continue;
+      const auto& m = w.motion.components;
+      const bool has = std::any_of(m.begin(), m.end(), [](const MotionComponent& c) { return c.kind == K::Follow; });
+      EXPECT_EQ(has, follow) << w.name << " plates=" << plates;
+      // The servo (the top plate's) comes first, so the plate follows the mould at the height the servo gives.
+      if (has) {
+        EXPECT_EQ(m.back().kind, K::Follow) << w.name;
+      }
+      ++found;
+    }
+    EXPECT_EQ(found, 2);
+  }
+  std::string text = kScene;
+  text.replace(text.find("[gyratory]\n"), 11, "[gyratory]\nplates = \"loose\"\n");
+  try {
+    io::load_scene("small.toml", {}, &text);
+    ADD_FAILURE() << "plates = \"loose\" accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("plates"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Gyratory, BadMixAndSensorsAreRefusedWithKeyAndReason) {

@@ -511,9 +511,17 @@ material = "steel"
 point = [0.0, 0.0, 0.0]
 normal = [1.0, 0.0, 0.0]
 motion = { type = "servo", force = 25.0 }
+
+[[wall]]
+name = "base"
+kind = "plane"
+material = "steel"
+point = [0.0, 0.0, -0.1]
+normal = [0.0, 0.0, 1.0]
+motion = { type = "follow", angle = 0.02, rpm = 240.0, pivot = [0.0, 0.0, 0.06], ramp = 0.25, start = 0.1 }
 )");
   const auto& W = s.world.walls;
-  ASSERT_EQ(W.size(), 3u);
+  ASSERT_EQ(W.size(), 4u);
   using K = pavedem::MotionComponent::Kind;
   const auto& m = W[0].motion.components;
   ASSERT_EQ(m.size(), 5u);
@@ -558,6 +566,16 @@ motion = { type = "servo", force = 25.0 }
   ASSERT_EQ(W[2].motion.components.size(), 1u);  // a single inline table is a list of one
   EXPECT_DOUBLE_EQ(W[2].motion.components[0].target_force, 25.0);
   EXPECT_EQ(W[2].motion.components[0].direction, Vec3::UnitX());
+
+  ASSERT_EQ(W[3].motion.components.size(), 1u);  // a plate carried with a gyrating mould: the gyration's keys
+  const auto& f = W[3].motion.components[0];
+  EXPECT_EQ(f.kind, K::Follow);
+  EXPECT_DOUBLE_EQ(f.angle, 0.02);
+  EXPECT_DOUBLE_EQ(f.angular_velocity, 240.0 * 2.0 * kPi / 60.0);
+  EXPECT_EQ(f.pivot, Vec3(0.0, 0.0, 0.06));
+  EXPECT_EQ(f.axis, Vec3::UnitZ());
+  EXPECT_DOUBLE_EQ(f.ramp, 0.25);
+  EXPECT_DOUBLE_EQ(f.start, 0.1);
 }
 
 TEST_F(SceneTest, VibrationStartsWhereTheWallIsPlaced) {

@@ -12,6 +12,10 @@
 //              and the mould does not spin about its own axis (beyond the precession's geometric
 //              Omega (cos theta - 1), about Omega theta^2 / 2); its angular velocity is
 //              Omega (a - R a) + theta' Rot(a, phi) b, so each wall point moves with the exact rigid velocity.
+//   follow:    a plate inside a gyrating mould: the pose is translated (not turned) so that the point that was
+//              on the vertical through `pivot` lies on the mould's tilted axis, R a through `pivot` (R and its
+//              parameters as for gyration, at the height the earlier components left the point at):
+//              c += h (R a / (R a . a) - a), h = (c - pivot) . a; its velocity follows from h' and (R a)'.
 // Further kinds (a paver's screed) are added as components here.
 #pragma once
 
@@ -24,12 +28,12 @@
 namespace pavedem {
 
 struct MotionComponent {
-  enum class Kind { Velocity, Rotation, Vibration, Servo, Gyration } kind = Kind::Velocity;
+  enum class Kind { Velocity, Rotation, Vibration, Servo, Gyration, Follow } kind = Kind::Velocity;
   double start = 0.0;                                        ///< s
   double end = std::numeric_limits<double>::infinity();      ///< s
   // velocity
   Vec3 velocity = Vec3::Zero();  ///< m/s
-  // rotation, gyration
+  // rotation, gyration, follow (which takes the gyration's fields)
   Vec3 pivot = Vec3::Zero();     ///< m
   Vec3 axis = Vec3::UnitZ();     ///< unit; gyration: the precession axis (vertical)
   double angular_velocity = 0.0; ///< rad/s (right-hand rule about axis); gyration: precession rate Omega

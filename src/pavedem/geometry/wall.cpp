@@ -7,6 +7,23 @@ namespace pavedem {
 
 double MotionComponent::tau(double t) const { return std::clamp(t, start, std::max(start, end)) - start; }
 
+namespace {
+
+/// The gyration's turn R at time t and, while it moves, its angular velocity (motion.hpp, gyration).
+void gyration_turn(const MotionComponent& m, double t, Quat& r, Vec3& wr) {
+  const double tau = m.tau(t);
+  const bool ramping = m.ramp > 0.0 && tau < m.ramp;
+  // Upright until the start (a ramp of 0 tilts the mould at once, then).
+  const double theta = t < m.start ? 0.0 : ramping ? m.angle * tau / m.ramp : m.angle;
+  const double phi = m.angular_velocity * tau + m.phase;
+  const Vec3 b = m.axis.cross(m.axis.unitOrthogonal());
+  const Quat spin(Eigen::AngleAxisd(phi, m.axis));
+  r = spin * Quat(Eigen::AngleAxisd(theta, b)) * spin.conjugate();
+  wr = m.angular_velocity * (m.axis - r * m.axis) + (ramping ? m.angle / m.ramp : 0.0) * (spin * b);
+}
+
+}  // namespace
+
 bool WallMotion::has_servo() const {
   return std::any_of(components.begin(), components.end(),
                      [](const MotionComponent& c) { return c.kind == MotionComponent::Kind::Servo; });
@@ -49,22 +66,28 @@ void Wall::update_pose(double t) {
         vc += m.servo_velocity * m.direction;
         break;
       case MotionComponent::Kind::Gyration: {
-        const bool ramping = m.ramp > 0.0 && tau < m.ramp;
-        // Upright until the start (a ramp of 0 tilts the mould at once, then).
-        const double theta = t < m.start ? 0.0 : ramping ? m.angle * tau / m.ramp : m.angle;
-        const double phi = m.angular_velocity * tau + m.phase;
-        const Vec3 b = m.axis.cross(m.axis.unitOrthogonal());
-        const Quat spin(Eigen::AngleAxisd(phi, m.axis));
-        const Quat r = spin * Quat(Eigen::AngleAxisd(theta, b)) * spin.conjugate();
+        Quat r;
+        Vec3 wr;
+        gyration_turn(m, t, r, wr);
         c = m.pivot + r * (c - m.pivot);
         q = r * q;
         vc = r * vc;
         w = r * w;
         if (moving) {
-          const Vec3 wr = m.angular_velocity * (m.axis - r * m.axis) + (ramping ? m.angle / m.ramp : 0.0) * (spin * b);
           w += wr;
           vc += wr.cross(c - m.pivot);
         }
+        break;
+      }
+      case MotionComponent::Kind::Follow: {
+        Quat r;
+        Vec3 wr;
+        gyration_turn(m, t, r, wr);
+        const Vec3& a = m.axis;
+        const Vec3 u = r * a, du = moving ? Vec3(wr.cross(u)) : Vec3::Zero();
+        const double h = (c - m.pivot).dot(a), dh = vc.dot(a), ua = u.dot(a), dua = du.dot(a);
+        c += h * (u / ua - a);
+        vc += dh * (u / ua - a) + h * (du / ua - u * (dua / (ua * ua)));
         break;
       }
     }

@@ -61,8 +61,27 @@ GyratoryRecorder::GyratoryRecorder(const GyratoryCompactor& g, const std::string
   if (resume) f_ = *resume;
 }
 
+void GyratoryRecorder::write_layers(const World& w, const GyratoryCompactor& g, int n, double height) {
+  std::vector<double> z;
+  const std::vector<double> pf = g.layer_packing(w, g.settings.layers, z, height);
+  std::string rows;
+  for (std::size_t k = 0; k < pf.size(); ++k)
+    fmt::format_to(std::back_inserter(rows), "{},{},{:.9g},{:.9g}\n", n, k, z[k] * 1e3, pf[k]);
+  layers_.write(rows);
+  layers_.flush();
+}
+
 int GyratoryRecorder::after_step(World& w, GyratoryCompactor& g, fusion::SensorFusion* fusion) {
+  const bool settling = g.state.phase == GyratoryCompactor::Phase::Settling;
   const int n = g.after_step(w);
+  if (settling && g.state.phase != GyratoryCompactor::Phase::Settling) {
+    // Settled: the specimen as the pour left it, before the top plate (only just sent down) touches it.
+    const auto& L = g.settings.layers_at;
+    if (std::binary_search(L.begin(), L.end(), GyratoryCompactor::kSettled))
+      write_layers(w, g, GyratoryCompactor::kSettled, g.particle_height(w));
+    const auto& V = g.settings.vtk_at;
+    if (std::binary_search(V.begin(), V.end(), GyratoryCompactor::kSettled)) snapshot(w, g, GyratoryCompactor::kSettled);
+  }
   const double t = w.time(), dt = w.dt();
   if (g.recording() && fusion && fusion->due(g.lab_time(t), 0.5 * dt * g.settings.speed_up)) {
     std::string rows;
@@ -99,15 +118,7 @@ int GyratoryRecorder::after_step(World& w, GyratoryCompactor& g, fusion::SensorF
   gyrations_.flush();
   f_.height.push_back(h);
   f_.gmm.push_back(v.gmm_percent);
-  if (std::binary_search(g.settings.layers_at.begin(), g.settings.layers_at.end(), n)) {
-    std::vector<double> z;
-    const std::vector<double> pf = g.layer_packing(w, g.settings.layers, z);
-    std::string rows;
-    for (std::size_t k = 0; k < pf.size(); ++k)
-      fmt::format_to(std::back_inserter(rows), "{},{},{:.9g},{:.9g}\n", n, k, z[k] * 1e3, pf[k]);
-    layers_.write(rows);
-    layers_.flush();
-  }
+  if (std::binary_search(g.settings.layers_at.begin(), g.settings.layers_at.end(), n)) write_layers(w, g, n);
   if (std::binary_search(g.settings.vtk_at.begin(), g.settings.vtk_at.end(), n)) snapshot(w, g, n);
   return n;
 }
@@ -117,17 +128,19 @@ void GyratoryRecorder::snapshot(const World& w, const GyratoryCompactor& g, int 
   std::vector<std::int32_t> cls(np, -1), sensor(np, 0);
   for (std::size_t id = 0; id < np && id < g.group_of_id.size(); ++id) cls[id] = g.group_of_id[id];
   for (std::int64_t id : g.sensor_ids) sensor[static_cast<std::size_t>(id)] = 1;
-  const std::string name = fmt::format("gyration_{:06}.vtp", n);
+  // gyration_000016.vtp; the settled specimen: gyration_settled.vtp (and so for the walls and contacts).
+  const std::string tag = n == GyratoryCompactor::kSettled ? std::string("settled") : fmt::format("{:06}", n);
+  const std::string name = "gyration_" + tag + ".vtp";
   write_particles_vtp(dir_ + "/" + name, w, {{"size_class", cls}, {"sensor", sensor}});
   f_.vtk.push_back({static_cast<double>(n), name});
   write_pvd(dir_ + "/gyrations.pvd", f_.vtk);
-  const std::string wname = fmt::format("gyration_walls_{:06}.vtp", n);
+  const std::string wname = "gyration_walls_" + tag + ".vtp";
   write_walls_vtp(dir_ + "/" + wname, w, 2.4 * g.settings.radius);
   f_.walls_vtk.push_back({static_cast<double>(n), wname});
   write_pvd(dir_ + "/gyration_walls.pvd", f_.walls_vtk);
   // The contact network at the same gyration: a table for `pavedem analyze` and force-chain lines for ParaView.
-  write_contacts_csv(dir_ + fmt::format("/contacts_g{:06}.csv", n), w);
-  write_contacts_vtp(dir_ + fmt::format("/contacts_g{:06}.vtp", n), w);
+  write_contacts_csv(dir_ + "/contacts_g" + tag + ".csv", w);
+  write_contacts_vtp(dir_ + "/contacts_g" + tag + ".vtp", w);
 }
 
 void GyratoryRecorder::mark(GyratoryFiles& f) {

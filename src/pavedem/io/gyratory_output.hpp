@@ -40,6 +40,8 @@ class GyratoryRecorder {
 
  private:
   void snapshot(const World& w, const GyratoryCompactor& g, int n);
+  /// layers.csv rows of gyration n (kSettled: the settled specimen, layers up to `height`).
+  void write_layers(const World& w, const GyratoryCompactor& g, int n, double height = 0.0);
   std::string dir_;
   CsvWriter gyrations_, layers_, sensors_, tracked_, fusion_;
   GyratoryFiles f_;

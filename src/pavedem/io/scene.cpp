@@ -186,10 +186,10 @@ Vec3 unit(Section& s, const std::string& key, const Vec3& fallback) {
 
 void read_motion(Section& m, Wall& wall) {
   MotionComponent c;
-  auto type = m.choice("type", {"velocity", "rotation", "vibration", "servo", "gyration"});
+  auto type = m.choice("type", {"velocity", "rotation", "vibration", "servo", "gyration", "follow"});
   if (!type) {
     if (!m.has("type"))
-      m.error("type", "missing; expected \"velocity\", \"rotation\", \"vibration\", \"servo\" or \"gyration\"");
+      m.error("type", "missing; expected \"velocity\", \"rotation\", \"vibration\", \"servo\", \"gyration\" or \"follow\"");
     m.finish();
     return;
   }
@@ -212,8 +212,8 @@ void read_motion(Section& m, Wall& wall) {
     if (w && rpm) m.error("rpm", "give angular_velocity (rad/s) or rpm, not both");
     if (!w && !rpm) m.error("angular_velocity", "missing; expected rad/s (or give rpm)");
     c.angular_velocity = w ? *w : (rpm ? *rpm * 2.0 * kPi / 60.0 : 0.0);
-  } else if (*type == "gyration") {
-    c.kind = MotionComponent::Kind::Gyration;
+  } else if (*type == "gyration" || *type == "follow") {
+    c.kind = *type == "gyration" ? MotionComponent::Kind::Gyration : MotionComponent::Kind::Follow;
     c.pivot = m.vec3("pivot").value_or(wall.point0);
     c.axis = unit(m, "axis", Vec3::UnitZ());
     c.angle = m.required_number("angle", Range::closed(0.0, kPi / 2.0));
@@ -493,6 +493,8 @@ bool read_gyratory(Section& top, World& world, GyratoryCompactor& g) {
     auto pivot = c.choice("pivot", {"top", "bottom"});
     st.pivot = pivot && *pivot == "bottom" ? GyratorySettings::Pivot::Bottom : GyratorySettings::Pivot::Top;
   }
+  auto plates = c.choice("plates", {"follow", "fixed"});
+  st.plates_follow = !plates || *plates == "follow";
   st.pressure_ramp = c.number("pressure_ramp", 0.05, Range::positive());
   st.load_max = c.number("load_max", 0.5, Range::non_negative());
   st.angle_ramp = c.number("angle_ramp", 1.0, Range::non_negative());
@@ -513,7 +515,7 @@ bool read_gyratory(Section& top, World& world, GyratoryCompactor& g) {
   }
   st.layers = static_cast<int>(c.integer("layers", Range::closed(1, 10000)).value_or(44));
   auto gyration_list = [&](const char* key, std::vector<int> fallback) {
-    auto v = c.numbers(key, Range::closed(0.0, 100000.0));
+    auto v = c.numbers(key, Range::closed(-1.0, 100000.0));  // -1: the settled specimen, before loading
     if (!v) return fallback;
     std::vector<int> out;
     for (double x : *v) {

@@ -163,6 +163,14 @@ void GyratoryCompactor::build(World& world, std::uint64_t seed) {
   top.area = area;
   top.motion.components.push_back(servo(-Vec3::UnitZ(), s.pressure * area, s));
   top.motion.components.back().ramp = s.pressure_ramp;
+  if (s.plates_follow) {
+    // Both plates fit inside the mould: each is carried sideways with the mould's axis at its height (and the
+    // servo's advance, which comes first), so the specimen is sheared between them as a whole.
+    MotionComponent follow = gyr;
+    follow.kind = MotionComponent::Kind::Follow;
+    bottom.motion.components.push_back(follow);
+    top.motion.components.push_back(follow);
+  }
   wall_bottom = world.walls.size();
   world.walls.push_back(std::move(bottom));
   wall_mould = world.walls.size();
@@ -243,6 +251,12 @@ void GyratoryCompactor::start_gyrating(World& world) {
   if (settings.pivot == GyratorySettings::Pivot::Height) z = bottom.point.z() + settings.pivot_height;
   g.pivot = Vec3(0.0, 0.0, z);
   g.start = t;
+  for (std::size_t w : {wall_bottom, wall_top})
+    for (MotionComponent& f : world.walls[w].motion.components)
+      if (f.kind == MotionComponent::Kind::Follow) {
+        f.pivot = g.pivot;  // the plates follow the axis through the mould's pivot, from the same moment
+        f.start = t;
+      }
   if (!settings.ram_top) {
     world.walls[wall_top].motion.components[0].end = t;  // locked where it stands
     world.walls[wall_bottom].motion.components[0].start = t;
@@ -308,8 +322,16 @@ Volumetrics GyratoryCompactor::volumetrics(const World& w) const {
   return volumetrics_mass_height(specimen_mass, mix.gmm, R, h);
 }
 
-std::vector<double> GyratoryCompactor::layer_packing(const World& w, int n, std::vector<double>& z_mid) const {
-  const double zb = w.walls[wall_bottom].point.z(), h = height(w);
+double GyratoryCompactor::particle_height(const World& w) const {
+  const Particles& P = w.particles;
+  double top = -std::numeric_limits<double>::infinity();
+  for (std::size_t p = 0; p < P.size(); ++p) top = std::max(top, P.x[p].z() + P.radius[p]);
+  return top - w.walls[wall_bottom].point.z();
+}
+
+std::vector<double> GyratoryCompactor::layer_packing(const World& w, int n, std::vector<double>& z_mid,
+                                                     double height_given) const {
+  const double zb = w.walls[wall_bottom].point.z(), h = height_given > 0.0 ? height_given : height(w);
   const double dz = h / n;
   std::vector<double> vol(static_cast<std::size_t>(n), 0.0);
   const Particles& P = w.particles;

@@ -10,8 +10,10 @@
 //             free) and its servo raises the force to pressure x area over `pressure_ramp`; gyrating starts when
 //             the ramp is over and the ram holds 95 % of that force (or `load_max` after the ramp at the latest);
 //   gyrating  the mould wobbles (MotionComponent::Kind::Gyration) about the pivot at rpm x speed_up / 60 gyrations
-//             per simulated second, its angle ramped over `angle_ramp` gyrations; with ram = "bottom" the top
-//             plate is locked where it stands and the bottom plate's servo holds the pressure instead;
+//             per simulated second, its angle ramped over `angle_ramp` gyrations; the plates stay horizontal and
+//             (plates = "follow", the default) are carried sideways with the mould's axis at their height; with
+//             ram = "bottom" the top plate is locked where it stands and the bottom plate's servo holds the
+//             pressure instead;
 //   done      after `gyrations` gyrations: the run ends.
 #pragma once
 
@@ -56,6 +58,10 @@ struct GyratorySettings {
   int gyrations = 100;
   enum class Pivot { Top, Bottom, Height } pivot = Pivot::Top;
   double pivot_height = 0.0;        ///< Pivot::Height: above the bottom plate, m
+  /// plates = "follow": both plates are carried sideways with the mould's axis at their height (MotionComponent::
+  /// Kind::Follow), as plates that fit inside the mould are; "fixed": they stay on the vertical through the pivot and
+  /// the mould's wall sweeps past them (pavedem before 2026-12-18).
+  bool plates_follow = true;
   double pressure_ramp = 0.05;      ///< s (simulated)
   double load_max = 0.5;            ///< s: gyrating starts once the ram holds 95 % of its force, or this long after the ramp
   double angle_ramp = 1.0;          ///< gyrations
@@ -67,8 +73,8 @@ struct GyratorySettings {
   int lifts = 1;                    ///< placement in this many stacked layers
   int n_ini = 8, n_des = 100, n_max = 100;
   int layers = 44;                  ///< layers of layers.csv
-  std::vector<int> layers_at;       ///< gyrations at which layers.csv is written
-  std::vector<int> vtk_at;          ///< gyrations at which VTK snapshots are written
+  std::vector<int> layers_at;       ///< gyrations at which layers.csv is written; -1: the settled specimen
+  std::vector<int> vtk_at;          ///< gyrations at which VTK snapshots are written; -1: the settled specimen
   int track_near = 0;               ///< per sensor, this many nearest particles also have their rotation recorded
   /// Simulated gyrations per second.
   double frequency() const { return rpm / 60.0 * speed_up; }
@@ -133,8 +139,13 @@ class GyratoryCompactor {
   double ram_force_top(const World& w) const;  ///< the top plate's reaction (it loads the specimen first), N
   Volumetrics volumetrics(const World& w) const;
   /// Packing fraction of `n` equal layers between the plates (exact sphere-slab volumes), with their mid heights
-  /// above the bottom plate (m).
-  std::vector<double> layer_packing(const World& w, int n, std::vector<double>& z_mid) const;
+  /// above the bottom plate (m); with `height` > 0, of the layers up to that height above the bottom plate instead.
+  std::vector<double> layer_packing(const World& w, int n, std::vector<double>& z_mid, double height = 0.0) const;
+  /// From the bottom plate's face to the top of the highest particle, m (the settled specimen's height, before the
+  /// top plate rests on it).
+  double particle_height(const World& w) const;
+  /// Layers and snapshots asked for at this gyration number are of the settled specimen, before loading.
+  static constexpr int kSettled = -1;
 
   // Sensors: sampled from the start of loading, in lab time.
   double lab_time(double t) const { return (t - state.t_loading) * settings.speed_up; }

@@ -279,7 +279,10 @@ bool World::needs_rebuild(double d2max) const {
   double dw = 0.0;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const double angle = walls[w].orientation.angularDistance(wall_q_ref_[w]);
-    dw = std::max(dw, (walls[w].point - wall_point_ref_[w]).norm() + angle * wall_extent_);
+    // A plane carried along itself (a gyratory plate following the mould) comes no nearer to any particle.
+    const Vec3 moved = walls[w].point - wall_point_ref_[w];
+    const double shift = walls[w].shape == WallShape::Plane ? std::abs(moved.dot(walls[w].axis)) : moved.norm();
+    dw = std::max(dw, shift + angle * wall_extent_);
   }
   return dp + dw > skin_;
 }
