@@ -18,6 +18,11 @@
 #   ROUNDS=1         run every code this many times, in turn (pavedem, LIGGGHTS, LAMMPS, YADE, pavedem, ...), and
 #                    report each code's best round, plus pavedem's ratio to each peer round by round: this VM's speed
 #                    drifts by 20-30 % between minutes, so one run of each code can land in a slow and a fast minute
+#   PIN=             one-thread runs (every peer, pavedem on 1 thread) under `taskset -c CPU`: a CPU number, or
+#                    "alt" for CPU (round - 1) mod nproc, so that each round runs every code on the same core and
+#                    the rounds take turns on the cores. This VM's two cores differ in speed by up to 25 %, and an
+#                    unpinned process may land on either or move between them, so unpinned rounds mix cores.
+#                    Empty (the default): not pinned.
 set -u -o pipefail
 
 if [ $# -ne 3 ]; then
@@ -34,6 +39,7 @@ CLI_DIFF=${CLI_DIFF:-1}
 SKIP=${SKIP:-}
 SEED=${SEED:-1}
 ROUNDS=${ROUNDS:-1}
+PIN=${PIN:-}
 SCENE=$ROOT/bench/dense_bed/dense.toml
 WORK=$ROOT/bench/work/n${N}_s${SETTLE}_t${STEPS}
 DATE=$(date +%Y-%m-%d)
@@ -47,6 +53,16 @@ rss_kb() { awk -F': ' '/Maximum resident set size/ {print $2}' "$1"; }
 cpu_pct() { awk -F': ' '/Percent of CPU this job got/ {print $2}' "$1"; }
 # code threads particles steps seconds rss_kb kinetic_J note cpu%(whole process, from /usr/bin/time), then the round
 ROUND=1
+# The core of this round's one-thread runs (PIN), or nothing; `pinned THREADS cmd...` runs cmd under taskset.
+core() {
+  if [ -z "$PIN" ]; then return; fi
+  if [ "$PIN" = alt ]; then echo $(((ROUND - 1) % $(nproc))); else echo "$PIN"; fi
+}
+pinned() { # threads cmd...
+  local t=$1; shift
+  if [ "$t" = 1 ] && [ -n "$(core)" ]; then taskset -c "$(core)" "$@"; else "$@"; fi
+}
+on_core() { [ -n "$(core)" ] && [ "$1" = 1 ] && echo ", cpu $(core)"; }
 row() { printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "$8" "${9:--}" "$ROUND" >>"$ROWS"; }
 
 [ -x /usr/bin/time ] || { echo "run_peers: /usr/bin/time is missing: apt-get install -y time" >&2; exit 1; }
@@ -94,10 +110,10 @@ for ROUND in $(seq "$ROUNDS"); do
 if ! skipped pavedem; then
   for t in $THREADS; do
     say "pavedem_bench, $t thread(s)"
-    if /usr/bin/time -v -o "pavedem_t$t.time" "$DRIVER" "$SCENE" --threads "$t" --settle "$SETTLE" --steps "$STEPS" \
+    if pinned "$t" /usr/bin/time -v -o "pavedem_t$t.time" "$DRIVER" "$SCENE" --threads "$t" --settle "$SETTLE" --steps "$STEPS" \
       --set "spheres_from_file.path=$BED_XYZ" >"pavedem_t$t.json" 2>"pavedem_t$t.err"; then
       read -r n s sec ke < <("$PY" -c 'import json,sys; j=json.load(open(sys.argv[1])); print(j["particles"], j["steps"], j["seconds"], j["kinetic_final"])' "pavedem_t$t.json")
-      row pavedem "$t" "$n" "$s" "$sec" "$(rss_kb "pavedem_t$t.time")" "$ke" "in-process timer (pavedem_bench)" "$(cpu_pct "pavedem_t$t.time")"
+      row pavedem "$t" "$n" "$s" "$sec" "$(rss_kb "pavedem_t$t.time")" "$ke" "in-process timer (pavedem_bench)$(on_core "$t")" "$(cpu_pct "pavedem_t$t.time")"
     else
       row pavedem "$t" - - - - - "failed: see $WORK/pavedem_t$t.err"
     fi
@@ -113,7 +129,7 @@ if [ "$CLI_DIFF" = 1 ] && ! skipped pavedem-cli; then
     [ $k = total ] && n_steps=$((SETTLE + STEPS))
     dur=$("$PY" -c "print(repr($n_steps * $DT))")
     say "pavedem run, $t1 thread(s), $n_steps steps"
-    /usr/bin/time -v -o "cli_$k.time" "$PAVEDEM" run "$SCENE" --threads "$t1" --out "$WORK/cli_$k" \
+    pinned "$t1" /usr/bin/time -v -o "cli_$k.time" "$PAVEDEM" run "$SCENE" --threads "$t1" --out "$WORK/cli_$k" \
       --set "spheres_from_file.path=$BED_XYZ" --set "simulation.duration=$dur" >"cli_$k.log" 2>&1 || ok=0
   done
   if [ $ok = 1 ]; then
@@ -127,7 +143,7 @@ if a["steps"] != settle or b["steps"] != settle + steps:
 print(b["particles"], b["steps"] - a["steps"], b["wall_seconds"] - a["wall_seconds"], b["energy_final"]["kinetic"], note, sep="\t")
 EOF
 )
-    row pavedem-cli "$t1" "$n" "$s" "$sec" "$(rss_kb cli_total.time)" "$ke" "$note" "$(cpu_pct cli_total.time)"
+    row pavedem-cli "$t1" "$n" "$s" "$sec" "$(rss_kb cli_total.time)" "$ke" "$note$(on_core "$t1")" "$(cpu_pct cli_total.time)"
   else
     row pavedem-cli "$t1" - - - - - "failed: see $WORK/cli_*.log"
   fi
@@ -135,9 +151,9 @@ fi
 
 # ---- LIGGGHTS and LAMMPS: the second run's "Loop time" --------------------------------------------------------------
 loop_row() { # code log time_file
-  "$PY" - "$1" "$2" "$3" "$(rss_kb "$3")" "$(cpu_pct "$3")" "$ROUND" <<'EOF'
+  "$PY" - "$1" "$2" "$3" "$(rss_kb "$3")" "$(cpu_pct "$3")" "$ROUND" "$(on_core 1)" <<'EOF'
 import re, sys
-code, log, _, rss, cpu, rnd = sys.argv[1:7]
+code, log, _, rss, cpu, rnd, where = sys.argv[1:8]
 text = open(log).read()
 loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms", text)
 if len(loops) < 2:
@@ -153,7 +169,7 @@ for line in block.splitlines():
     elif head and len(f) == len(head) and f[0].isdigit():
         col = "KinEng" if "KinEng" in head else ("TotEng" if "TotEng" in head else None)
         if col: ke = f[head.index(col)]
-print("%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s" % (code, procs, atoms, steps, sec, rss, ke, "Loop time of the 2nd run", cpu, rnd))
+print("%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s" % (code, procs, atoms, steps, sec, rss, ke, "Loop time of the 2nd run" + where, cpu, rnd))
 EOF
 }
 run_lmp_like() { # code binary input
@@ -163,7 +179,7 @@ run_lmp_like() { # code binary input
     say "$code: '$bin' not found, skipped"; row "$code" 1 - - - - - "not installed ($bin missing)"; return
   fi
   say "$code"
-  if /usr/bin/time -v -o "$code.time" "$bin" -in "$PEERS/$input" -var bed "$BED_DATA" -var settle "$SETTLE" \
+  if pinned 1 /usr/bin/time -v -o "$code.time" "$bin" -in "$PEERS/$input" -var bed "$BED_DATA" -var settle "$SETTLE" \
     -var steps "$STEPS" -log "$code.log" >"$code.out" 2>&1; then
     loop_row "$code" "$code.log" "$code.time" >>"$ROWS"
   else
@@ -179,12 +195,12 @@ if ! skipped yade; then
     say "yade not found, skipped"; row yade 1 - - - - - "not installed (yade missing)"
   else
     say "yade -j1"
-    if BED=$BED_XYZ SETTLE=$SETTLE STEPS=$STEPS OMP_NUM_THREADS=1 /usr/bin/time -v -o yade.time \
+    if BED=$BED_XYZ SETTLE=$SETTLE STEPS=$STEPS OMP_NUM_THREADS=1 pinned 1 /usr/bin/time -v -o yade.time \
       yade -n -x -j1 "$PEERS/dense_yade.py" >yade.out 2>&1; then
       line=$(grep '^YADE spheres' yade.out | tail -1)
       if [ -n "$line" ]; then
         read -r _ _ n _ s _ sec _ < <(echo "$line")
-        row yade 1 "$n" "$s" "$sec" "$(rss_kb yade.time)" - "time.time() around the 2nd O.run" "$(cpu_pct yade.time)"
+        row yade 1 "$n" "$s" "$sec" "$(rss_kb yade.time)" - "time.time() around the 2nd O.run$(on_core 1)" "$(cpu_pct yade.time)"
       else
         row yade 1 - - - - - "no result line in $WORK/yade.out"
       fi
@@ -200,9 +216,9 @@ done
 CPU=$(lscpu | awk -F': +' '/^Model name/ {print $2; exit}')
 CORES=$(nproc)
 "$PY" - "$ROWS" "$RESULTS" "$N" "$SETTLE" "$STEPS" "$CPU" "$CORES" "$(date '+%Y-%m-%d %H:%M %Z')" \
-  "$STAMP" "$ROUNDS" <<'EOF'
+  "$STAMP" "$ROUNDS" "$PIN" <<'EOF'
 import statistics, sys
-rows_file, out, n, settle, steps, cpu, cores, when, commit, rounds = sys.argv[1:11]
+rows_file, out, n, settle, steps, cpu, cores, when, commit, rounds, pin = sys.argv[1:12]
 rounds = int(rounds)
 rows = [(l.rstrip("\n").split("\t") + ["-"] * 10)[:10] for l in open(rows_file) if l.strip()]
 def pps(r):
@@ -252,7 +268,10 @@ text = "\n".join([
     "N = %s spheres (d = 4 mm), %s settling steps untimed, %s timed steps, dt = 2e-6 s. Machine: %s, %s cores. "
     "pavedem binary: %s.%s" % (n, settle, steps, cpu, cores, commit,
         "" if rounds == 1 else " %d rounds, every code once per round in turn; the table shows each code's "
-        "best round, and its ratios are between best rounds." % rounds), "",
+        "best round, and its ratios are between best rounds." % rounds) + (
+        "" if not pin else " One-thread runs pinned (taskset) to %s; the core is in the last column." % (
+            "core (round - 1) mod %s, the same core for every code of a round" % cores if pin == "alt" else "core " + pin)),
+    "",
     *md, "",
     *([*per_round, ""] if per_round else []),
     "particle-steps/s = particles x timed steps / timed seconds; ratios > 1: pavedem is faster. Peers run on one core.",
