@@ -219,8 +219,8 @@ const char* GyratoryCompactor::phase_name() const {
 
 void GyratoryCompactor::start_loading(World& world) {
   const Particles& P = world.particles;
-  double ztop = 0.0, rmin = std::numeric_limits<double>::infinity();
-  for (std::size_t p = 0; p < P.size(); ++p) ztop = std::max(ztop, P.x[p].z() + P.radius[p]), rmin = std::min(rmin, P.radius[p]);
+  const double ztop = world.walls[wall_bottom].point.z() + particle_height(world);
+  const double rmin = P.radius.empty() ? 0.0 : *std::min_element(P.radius.begin(), P.radius.end());
   Wall& top = world.walls[wall_top];
   MotionComponent& m = top.motion.components[0];
   // Down to just above the highest particle: the plate touches nothing on the way, so nothing is disturbed.
