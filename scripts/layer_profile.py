@@ -48,13 +48,20 @@ def read_vtp(path):
     return out
 
 
-def layer_table(run, g0, g1):
+def layers_by_gyration(run):
+    """gyration -> [(layer, packing fraction), ...] from RUN/layers.csv."""
     path = run / "layers.csv"
     if not path.exists():
         sys.exit(f"{path}: missing (a gyratory run writes it at [gyratory] layers_at)")
     by_g = {}
     for r in rows(path):
         by_g.setdefault(int(r["gyration"]), []).append((int(r["layer"]), float(r["packing_fraction"])))
+    return by_g
+
+
+def layer_table(run, g0, g1):
+    path = run / "layers.csv"
+    by_g = layers_by_gyration(run)
     gs = sorted(by_g)
     g0 = gs[0] if g0 is None else g0
     g1 = gs[-1] if g1 is None else g1
@@ -110,9 +117,7 @@ def sifting(run, g0, g1):
 
 
 def plot_profiles(run, png):
-    by_g = {}
-    for r in rows(run / "layers.csv"):
-        by_g.setdefault(int(r["gyration"]), []).append((int(r["layer"]), float(r["packing_fraction"])))
+    by_g = layers_by_gyration(run)
     fig, ax = plt.subplots(figsize=(5, 5))
     for g, v in sorted(by_g.items()):
         pf = np.array([p for _, p in sorted(v)])
