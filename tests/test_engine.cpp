@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cstring>
 #include <string>
 
 #include "pavedem/scenario/fill.hpp"
 #include "util.hpp"
+#include "pavedem/contact/hertz_hand.hpp"
 #include "pavedem/contact/hertz_mindlin.hpp"
 
 using namespace pavedem;
@@ -383,6 +385,79 @@ TEST(Determinism, SpatialSortingDoesNotChangeThePhysics) {
     worst = std::max(worst, (a.particles.omega[ia] - b.particles.omega[ib]).norm() * 1e-3);
   }
   EXPECT_LT(worst, 1e-9);
+}
+
+TEST(Contacts, HandKernelIsBitIdenticalToTheVectorisedOne) {
+  // The AVX-512 kernel (contact/hertz_avx512.cpp) against the vectoriser's loop of hertz_kernel.cpp on the contacts
+  // of a settling bed, bit for bit: one law and a mixture of two (rows per contact), with and without stiffness and
+  // damping, over a range that starts and ends off a multiple of eight (the loop takes the tails).
+  if (!detail::hand_hertz_available()) GTEST_SKIP() << "no AVX-512 on this processor";
+  World w = poured_bed(1500, NeighborMethod::Cells, 0.03);
+  for (int s = 0; s < 3000; ++s) w.step();
+  const ContactSet& c = w.particle_contacts();
+  const auto& law = static_cast<const HertzMindlinLaw&>(*w.interactions.laws()[0]);
+  const std::size_t n = c.size();
+  ASSERT_GT(n, 1000u);
+  double rows[2 * kFamilyRow];
+  const PairFamily* family = law.pair_family(rows);
+  std::copy_n(rows, kFamilyRow, rows + kFamilyRow);
+  rows[kFamilyRow + 0] *= 1.7;  // E*
+  rows[kFamilyRow + 4] *= 0.3;  // friction: more sliding contacts
+  std::vector<std::int16_t> L(n);
+  Rng rng(5);
+  for (auto& l : L) l = static_cast<std::int16_t>(rng.uniform() < 0.4);
+  struct Out {
+    std::vector<double> h, fn, sn, cn, en;
+    std::vector<Vec3> f, ti, tj;
+    std::vector<std::uint8_t> act;
+  };
+  auto run = [&](bool hand, bool loads, bool mixed) {
+    Out o{c.history, std::vector<double>(n, 7.0), std::vector<double>(n, 7.0), std::vector<double>(n, 7.0),
+          std::vector<double>(n, 7.0), std::vector<Vec3>(n, Vec3::Constant(7.0)),
+          std::vector<Vec3>(n, Vec3::Constant(7.0)), std::vector<Vec3>(n, Vec3::Constant(7.0)), c.active};
+    const Particles& P = w.particles;
+    const PairBatch b{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), c.i.data(), c.j.data(),
+                      o.h.data(), c.stride, o.f.data(), o.ti.data(), o.tj.data(), o.fn.data(),
+                      loads ? o.sn.data() : nullptr, loads ? o.cn.data() : nullptr, o.en.data(), o.act.data(),
+                      w.dt()};
+    detail::set_hand_kernels(hand);
+    // three calls, as a thread's chunks would make them: [0, 3), [3, n - 5), [n - 5, n)
+    for (auto [lo, hi] : {std::pair<std::size_t, std::size_t>{0, 3}, {3, n - 5}, {n - 5, n}})
+      family->kernel(b, lo, hi, mixed ? L.data() : nullptr, rows, mixed ? 2 : 1);
+    detail::set_hand_kernels(true);
+    return o;
+  };
+  auto same = [](const auto& a, const auto& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+  };
+  for (bool loads : {false, true})
+    for (bool mixed : {false, true}) {
+      SCOPED_TRACE(testing::Message() << "loads " << loads << ", mixed " << mixed);
+      const Out a = run(true, loads, mixed), b = run(false, loads, mixed);
+      EXPECT_TRUE(same(a.h, b.h));
+      EXPECT_TRUE(same(a.f, b.f));
+      EXPECT_TRUE(same(a.ti, b.ti));
+      EXPECT_TRUE(same(a.tj, b.tj));
+      EXPECT_TRUE(same(a.fn, b.fn));
+      EXPECT_TRUE(same(a.en, b.en));
+      EXPECT_TRUE(same(a.act, b.act));
+      if (loads) {
+        EXPECT_TRUE(same(a.sn, b.sn));
+        EXPECT_TRUE(same(a.cn, b.cn));
+      }
+      // the comparison is not empty: contacts in touch, some sliding (the spring set back to the cap)
+      std::size_t touching = 0, sliding = 0;
+      for (std::size_t k = 0; k < n; ++k) {
+        if (a.act[k] != 1) continue;
+        ++touching;
+        const Vec3 normal = (w.particles.x[c.j[k]] - w.particles.x[c.i[k]]).normalized();
+        const Vec3 tangential = a.f[k] + a.fn[k] * normal;  // force on i = tangential - F_n n
+        const double mu = rows[(mixed ? kFamilyRow * L[k] : 0) + 4];
+        sliding += a.fn[k] > 0.0 && tangential.norm() >= (1.0 - 1e-9) * mu * a.fn[k];
+      }
+      EXPECT_GT(touching, 500u);
+      EXPECT_GT(sliding, 10u);
+    }
 }
 
 TEST(Contacts, VectorHertzKernelMatchesTheScalarTwin) {

@@ -10,6 +10,7 @@
 // one law reads its constants once; a mixed block gathers them per contact.
 #include <algorithm>
 
+#include "pavedem/contact/hertz_hand.hpp"
 #include "pavedem/contact/hertz_mindlin.hpp"
 #include "pavedem/core/simd.hpp"
 
@@ -326,8 +327,12 @@ void hertz_family_kernel(const PairBatch& b, std::size_t begin, std::size_t end,
     hertz_rolling(b, begin, end, L, rows);
   else if (roll == 1)
     hertz_rolling_constant(b, begin, end, L, rows);
-  else if (b.stride == 3)
-    hertz_stride3(b, begin, end, L, rows);
+  else if (b.stride == 3) {
+    // The hand-written AVX-512 kernel takes whole groups of eight contacts, this file's loop the rest: the same
+    // operations on every contact, so the split does not change a result.
+    const std::size_t mid = detail::hand_hertz_available() ? detail::hand_hertz3(b, begin, end, L, rows) : begin;
+    if (mid < end) hertz_stride3(b, mid, end, L, rows);
+  }
   else
     hertz_any(b, begin, end, L, rows);
 }

@@ -1,0 +1,296 @@
+// The Hertz-Mindlin particle-particle kernel of hertz_kernel.cpp (no rolling resistance, three history slots) written
+// with AVX-512 intrinsics, eight contacts per vector. It performs on each contact the same IEEE operations in the
+// same order as the vectoriser's loop (hertz_block), so the two give bit-identical results (tests/test_engine.cpp,
+// Contacts.HandKernelIsBitIdenticalToTheVectorisedOne); what it does differently is how it reaches memory:
+//
+// - a particle's position, velocity or spin (three doubles of a Vec3 array) is read with one masked 256-bit load per
+//   lane and eight such rows are transposed in registers (4 inserts, 4 unpacks, 3 permutes), where the vectoriser
+//   loads and inserts each of the 24 doubles on its own;
+// - the contact's history, force and torques (three doubles per contact, contiguous over eight contacts) are read
+//   and written as three full vectors, de- and re-interleaved by permutes;
+// - one pass over eight contacts in registers, instead of block arrays written by one loop and read by the next;
+// - the slip branch (four divisions and a square root) is computed only when a lane of the eight slides.
+//
+// Built for AVX-512 F/VL/DQ/BW with a target attribute and called only when the processor has them
+// (hand_hertz_available()); hertz_kernel.cpp keeps the tails of fewer than eight contacts and every other case.
+#include "pavedem/contact/hertz_hand.hpp"
+
+#include <cstdint>
+
+#include "pavedem/contact/law.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#include <immintrin.h>
+#define PAVEDEM_HAND_KERNEL 1
+#endif
+
+namespace pavedem::detail {
+
+namespace {
+bool g_hand_enabled = true;
+}
+
+void set_hand_kernels(bool on) { g_hand_enabled = on; }
+
+#ifdef PAVEDEM_HAND_KERNEL
+
+bool hand_hertz_available() {
+  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
+                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw");
+  return has && g_hand_enabled;
+}
+
+// Everything below until the pop is compiled for AVX-512, lambdas included.
+#pragma GCC push_options
+// GCC 12 warns about the deliberately undefined upper half in _mm512_castpd256_pd512 (its PR 105593).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC target("avx512f,avx512vl,avx512dq,avx512bw")
+#define PAVEDEM_AVX512 __attribute__((always_inline)) inline
+
+namespace {
+
+/// x, y and z of the Vec3s at p + 3 idx[k], k = 0..7.
+PAVEDEM_AVX512 void load3(const double* __restrict p, const std::uint32_t* __restrict idx, __m512d& x, __m512d& y,
+                          __m512d& z) {
+  auto row = [&](int k) { return _mm256_maskz_loadu_pd(0x7, p + 3 * static_cast<std::size_t>(idx[k])); };
+  const __m512d a04 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(4), 1);  // x0 y0 z0 - x4 y4 z4 -
+  const __m512d a15 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(5), 1);
+  const __m512d a26 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(2)), row(6), 1);
+  const __m512d a37 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(3)), row(7), 1);
+  const __m512d t0 = _mm512_unpacklo_pd(a04, a15);  // x0 x1 z0 z1 x4 x5 z4 z5
+  const __m512d t1 = _mm512_unpackhi_pd(a04, a15);  // y0 y1 -  -  y4 y5 -  -
+  const __m512d t2 = _mm512_unpacklo_pd(a26, a37);  // x2 x3 z2 z3 x6 x7 z6 z7
+  const __m512d t3 = _mm512_unpackhi_pd(a26, a37);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  x = _mm512_permutex2var_pd(t0, lo, t2);
+  y = _mm512_permutex2var_pd(t1, lo, t3);
+  z = _mm512_permutex2var_pd(t0, hi, t2);
+}
+
+/// x, y and z of the eight consecutive triples at p (24 doubles).
+PAVEDEM_AVX512 void load_triples(const double* __restrict p, __m512d& x, __m512d& y, __m512d& z) {
+  const __m512d h0 = _mm512_loadu_pd(p), h1 = _mm512_loadu_pd(p + 8), h2 = _mm512_loadu_pd(p + 16);
+  // element e of the 24 is in h(e / 8) at e % 8; x holds e = 0, 3, ..., 21
+  x = _mm512_permutex2var_pd(_mm512_permutex2var_pd(h0, _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0), h1),
+                             _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13), h2);
+  y = _mm512_permutex2var_pd(_mm512_permutex2var_pd(h0, _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0), h1),
+                             _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14), h2);
+  z = _mm512_permutex2var_pd(_mm512_permutex2var_pd(h0, _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0), h1),
+                             _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15), h2);
+}
+
+/// Writes x, y and z of eight lanes as eight consecutive triples at p.
+PAVEDEM_AVX512 void store_triples(double* __restrict p, __m512d x, __m512d y, __m512d z) {
+  // out0 = x0 y0 z0 x1 y1 z1 x2 y2, out1 = z2 x3 y3 z3 x4 y4 z4 x5, out2 = y5 z5 x6 y6 z6 x7 y7 z7
+  const __m512d o0 = _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 8, 0, 1, 9, 0, 2, 10), y),
+                                            _mm512_setr_epi64(0, 1, 8, 3, 4, 9, 6, 7), z);
+  const __m512d o1 = _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), y),
+                                            _mm512_setr_epi64(10, 1, 2, 11, 4, 5, 12, 7), z);
+  const __m512d o2 = _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), y),
+                                            _mm512_setr_epi64(0, 13, 2, 3, 14, 5, 6, 15), z);
+  _mm512_storeu_pd(p, o0);
+  _mm512_storeu_pd(p + 8, o1);
+  _mm512_storeu_pd(p + 16, o2);
+}
+
+PAVEDEM_AVX512 __m512d vmul(__m512d a, __m512d b) { return _mm512_mul_pd(a, b); }
+PAVEDEM_AVX512 __m512d vadd(__m512d a, __m512d b) { return _mm512_add_pd(a, b); }
+PAVEDEM_AVX512 __m512d vsub(__m512d a, __m512d b) { return _mm512_sub_pd(a, b); }
+/// (a a' + b b') + c c', in that order.
+PAVEDEM_AVX512 __m512d dot(__m512d a, __m512d b, __m512d c, __m512d a2, __m512d b2, __m512d c2) {
+  return vadd(vadd(vmul(a, a2), vmul(b, b2)), vmul(c, c2));
+}
+
+/// The law's constants for eight contacts: broadcast from `T` (kUniform) or gathered from the rows of L[c..c+7].
+template <bool kUniform>
+PAVEDEM_AVX512 __m512d row_value(const double* __restrict T, __m256i li, int field) {
+  if constexpr (kUniform)
+    return _mm512_set1_pd(T[field]);
+  else
+    return _mm512_i32gather_pd(_mm256_add_epi32(li, _mm256_set1_epi32(field)), T, 8);
+}
+
+template <bool kUniform, bool kLoads>
+void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* __restrict L,
+            const double* __restrict T) {
+  const double* __restrict X = b.x->data();
+  const double* __restrict V = b.v->data();
+  const double* __restrict W = b.omega->data();
+  const double* __restrict R = b.radius;
+  const double* __restrict M = b.mass;
+  const std::uint32_t* __restrict I = b.i;
+  const std::uint32_t* __restrict J = b.j;
+  double* __restrict H = b.history;
+  double* __restrict F = b.force->data();
+  double* __restrict TI = b.torque_i->data();
+  double* __restrict TJ = b.torque_j->data();
+  double* __restrict FN = b.normal_force;
+  double* __restrict SN = b.stiffness;
+  double* __restrict CN = b.damping;
+  double* __restrict EN = b.energy;
+  std::uint8_t* __restrict A = b.active;
+  const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
+  const __m512d dt = _mm512_set1_pd(b.dt), two = _mm512_set1_pd(2.0), eight = _mm512_set1_pd(8.0);
+  const __m512d four_thirds = _mm512_set1_pd(4.0 / 3.0), p4 = _mm512_set1_pd(0.4);
+  const __m512d sign = _mm512_set1_pd(-0.0);
+  constexpr std::size_t kAhead = 64;  // contacts: the partners to prefetch, as hertz_run does one block ahead
+  for (std::size_t c = begin; c + 8 <= end; c += 8) {
+    if (c + kAhead + 8 <= end)
+      for (int k = 0; k < 8; ++k) {
+        const std::size_t j = J[c + kAhead + k];
+        __builtin_prefetch(X + 3 * j);
+        __builtin_prefetch(V + 3 * j);
+        __builtin_prefetch(W + 3 * j);
+        __builtin_prefetch(R + j);
+        __builtin_prefetch(M + j);
+      }
+    const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(I + c));
+    const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(J + c));
+    __m256i lrow = _mm256_setzero_si256();
+    if constexpr (!kUniform)
+      lrow = _mm256_mullo_epi32(_mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(L + c))),
+                                _mm256_set1_epi32(kFamilyRow));
+    // geometry and normal force
+    __m512d xix, xiy, xiz, xjx, xjy, xjz;
+    load3(X, I + c, xix, xiy, xiz);
+    load3(X, J + c, xjx, xjy, xjz);
+    const __m512d dx = vsub(xjx, xix), dy = vsub(xjy, xiy), dz = vsub(xjz, xiz);
+    const __m512d d2 = dot(dx, dy, dz, dx, dy, dz);
+    const __m512d ri = _mm512_i32gather_pd(vi, R, 8), rj = _mm512_i32gather_pd(vj, R, 8);
+    const __m512d rs = vadd(ri, rj);
+    const __mmask8 in = _mm512_cmp_pd_mask(d2, vmul(rs, rs), _CMP_LT_OQ);
+    const __m512d dist = _mm512_sqrt_pd(d2), inv = _mm512_div_pd(one, dist);
+    const __m512d nx = vmul(dx, inv), ny = vmul(dy, inv), nz = vmul(dz, inv);
+    const __m512d ov = _mm512_maskz_sub_pd(in, rs, dist);
+    const __m512d li = vsub(ri, vmul(half, ov)), lj = vsub(rj, vmul(half, ov));
+    __m512d ax, ay, az;
+    {
+      __m512d wix, wiy, wiz, wjx, wjy, wjz;
+      load3(W, I + c, wix, wiy, wiz);
+      load3(W, J + c, wjx, wjy, wjz);
+      ax = vadd(vmul(li, wix), vmul(lj, wjx));
+      ay = vadd(vmul(li, wiy), vmul(lj, wjy));
+      az = vadd(vmul(li, wiz), vmul(lj, wjz));
+    }
+    __m512d vx, vy, vz;
+    {
+      __m512d vix, viy, viz, vjx, vjy, vjz;
+      load3(V, I + c, vix, viy, viz);
+      load3(V, J + c, vjx, vjy, vjz);
+      vx = vadd(vsub(vix, vjx), vsub(vmul(ay, nz), vmul(az, ny)));
+      vy = vadd(vsub(viy, vjy), vsub(vmul(az, nx), vmul(ax, nz)));
+      vz = vadd(vsub(viz, vjz), vsub(vmul(ax, ny), vmul(ay, nx)));
+    }
+    const __m512d reff = _mm512_div_pd(vmul(ri, rj), rs);
+    const __m512d mi = _mm512_i32gather_pd(vi, M, 8), mj = _mm512_i32gather_pd(vj, M, 8);
+    const __m512d meff = _mm512_div_pd(vmul(mi, mj), vadd(mi, mj));
+    const __m512d E = row_value<kUniform>(T, lrow, 0), G = row_value<kUniform>(T, lrow, 1);
+    const __m512d damp = row_value<kUniform>(T, lrow, 2);
+    const __m512d a = _mm512_sqrt_pd(vmul(reff, ov));
+    const __m512d sn = vmul(vmul(two, E), a), st = vmul(vmul(eight, G), a);
+    const __m512d vn = dot(nx, ny, nz, vx, vy, vz);
+    const __m512d fe = vmul(vmul(vmul(four_thirds, E), a), ov);
+    const __m512d cn = vmul(damp, _mm512_sqrt_pd(vmul(sn, meff)));
+    __m512d fn = vadd(fe, vmul(cn, vn));
+    fn = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(fn, zero, _CMP_LT_OQ), fn, zero);
+    // tangential spring: rotated into the tangent plane keeping its length, advanced, capped (tangential.hpp)
+    const __m512d shear_ratio = row_value<kUniform>(T, lrow, 3), mu = row_value<kUniform>(T, lrow, 4);
+    __m512d hx, hy, hz;
+    load_triples(H + 3 * c, hx, hy, hz);
+    const __m512d len0 = dot(hx, hy, hz, hx, hy, hz);
+    const __m512d hn = dot(hx, hy, hz, nx, ny, nz);
+    hx = vsub(hx, vmul(hn, nx));
+    hy = vsub(hy, vmul(hn, ny));
+    hz = vsub(hz, vmul(hn, nz));
+    const __m512d len1 = dot(hx, hy, hz, hx, hy, hz);
+    const __mmask8 pos1 = _mm512_cmp_pd_mask(len1, zero, _CMP_GT_OQ);
+    const __mmask8 pos = _mm512_cmp_pd_mask(len0, zero, _CMP_GT_OQ) & pos1;
+    const __m512d sc =
+        _mm512_mask_blend_pd(pos, one, _mm512_sqrt_pd(_mm512_div_pd(len0, _mm512_mask_blend_pd(pos1, one, len1))));
+    hx = vmul(hx, sc);
+    hy = vmul(hy, sc);
+    hz = vmul(hz, sc);
+    const __m512d tx = vsub(vx, vmul(vn, nx)), ty = vsub(vy, vmul(vn, ny)), tz = vsub(vz, vmul(vn, nz));
+    hx = vadd(hx, vmul(tx, dt));
+    hy = vadd(hy, vmul(ty, dt));
+    hz = vadd(hz, vmul(tz, dt));
+    const __m512d ct = vmul(cn, shear_ratio);
+    const __m512d nst = _mm512_xor_pd(st, sign);  // -st
+    __m512d fx = vsub(vmul(nst, hx), vmul(ct, tx)), fy = vsub(vmul(nst, hy), vmul(ct, ty)),
+            fz = vsub(vmul(nst, hz), vmul(ct, tz));
+    const __m512d ft2 = dot(fx, fy, fz, fx, fy, fz), cap = vmul(mu, fn);
+    const __mmask8 slide = _mm512_cmp_pd_mask(ft2, vmul(cap, cap), _CMP_GT_OQ);
+    if (slide) {
+      // s = cap / |f| on the sliding lanes (1 elsewhere: f * 1 is f), the spring set back to what gives f
+      const __m512d s = _mm512_mask_blend_pd(
+          slide, one,
+          _mm512_div_pd(cap, _mm512_sqrt_pd(_mm512_mask_blend_pd(_mm512_cmp_pd_mask(ft2, zero, _CMP_GT_OQ), one, ft2))));
+      fx = vmul(fx, s);
+      fy = vmul(fy, s);
+      fz = vmul(fz, s);
+      const __mmask8 stp = _mm512_cmp_pd_mask(st, zero, _CMP_GT_OQ);
+      const __m512d st_safe = _mm512_mask_blend_pd(stp, one, st);
+      auto back = [&](__m512d f, __m512d t) {
+        return _mm512_maskz_mov_pd(stp, _mm512_div_pd(_mm512_xor_pd(vadd(f, vmul(ct, t)), sign), st_safe));
+      };
+      hx = _mm512_mask_blend_pd(slide, hx, back(fx, tx));
+      hy = _mm512_mask_blend_pd(slide, hy, back(fy, ty));
+      hz = _mm512_mask_blend_pd(slide, hz, back(fz, tz));
+    }
+    hx = _mm512_maskz_mov_pd(in, hx);
+    hy = _mm512_maskz_mov_pd(in, hy);
+    hz = _mm512_maskz_mov_pd(in, hz);
+    fx = _mm512_maskz_mov_pd(in, fx);
+    fy = _mm512_maskz_mov_pd(in, fy);
+    fz = _mm512_maskz_mov_pd(in, fz);
+    fn = _mm512_maskz_mov_pd(in, fn);
+    store_triples(H + 3 * c, hx, hy, hz);
+    const __m512d Fx = vsub(fx, vmul(fn, nx)), Fy = vsub(fy, vmul(fn, ny)), Fz = vsub(fz, vmul(fn, nz));
+    store_triples(F + 3 * c, Fx, Fy, Fz);
+    const __m512d cx = vsub(vmul(ny, Fz), vmul(nz, Fy)), cy = vsub(vmul(nz, Fx), vmul(nx, Fz)),
+                  cz = vsub(vmul(nx, Fy), vmul(ny, Fx));
+    store_triples(TI + 3 * c, vmul(li, cx), vmul(li, cy), vmul(li, cz));
+    store_triples(TJ + 3 * c, vmul(lj, cx), vmul(lj, cy), vmul(lj, cz));
+    _mm512_storeu_pd(FN + c, fn);
+    if constexpr (kLoads) {
+      _mm512_storeu_pd(SN + c, _mm512_maskz_mov_pd(in, sn));
+      _mm512_storeu_pd(CN + c, _mm512_maskz_mov_pd(in, cn));
+    }
+    const __m512d en = vadd(vmul(vmul(p4, fe), ov), vmul(vmul(half, st), dot(hx, hy, hz, hx, hy, hz)));
+    _mm512_storeu_pd(EN + c, _mm512_maskz_mov_pd(in, en));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(A + c), _mm_maskz_mov_epi8(in, _mm_set1_epi8(1)));
+  }
+}
+
+}  // namespace
+
+std::size_t hand_hertz3(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law,
+                        const double* rows) {
+  const std::size_t n = (end - begin) / 8 * 8;
+  if (n == 0) return begin;
+  if (law) {
+    if (b.stiffness)
+      hertz8<false, true>(b, begin, begin + n, law, rows);
+    else
+      hertz8<false, false>(b, begin, begin + n, law, rows);
+  } else {
+    if (b.stiffness)
+      hertz8<true, true>(b, begin, begin + n, nullptr, rows);
+    else
+      hertz8<true, false>(b, begin, begin + n, nullptr, rows);
+  }
+  return begin + n;
+}
+
+#pragma GCC pop_options
+
+#else
+
+bool hand_hertz_available() { return false; }
+std::size_t hand_hertz3(const PairBatch&, std::size_t begin, std::size_t, const std::int16_t*, const double*) {
+  return begin;
+}
+
+#endif
+
+}  // namespace pavedem::detail

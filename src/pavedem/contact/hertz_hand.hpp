@@ -1,0 +1,26 @@
+// The Hertz family's kernel written with AVX-512 intrinsics (contact/hertz_avx512.cpp): the case without rolling
+// resistance and with three history slots, bit-identical to the vectoriser's loop of hertz_kernel.cpp, which calls it
+// for all but the last few contacts of a run when the processor has AVX-512.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace pavedem {
+struct PairBatch;
+namespace detail {
+
+/// Whether hand_hertz3() may run: the processor has AVX-512 F, VL, DQ and BW, and set_hand_kernels(false) was not
+/// called.
+bool hand_hertz_available();
+/// Switches the hand-written kernels off (false) or back on, for tests and benchmarks that compare them with the
+/// vectoriser's loop. Not thread-safe: call it between steps.
+void set_hand_kernels(bool on);
+/// Evaluates contacts [begin, begin + 8 k) of `b`, the largest multiple of eight that fits in [begin, end), with the
+/// Hertz-Mindlin row `rows` (law null) or rows + kFamilyRow * law[c]; b.stride must be 3 and no law may have rolling
+/// resistance. Returns where it stopped: the caller evaluates the rest.
+std::size_t hand_hertz3(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law,
+                        const double* rows);
+
+}  // namespace detail
+}  // namespace pavedem
