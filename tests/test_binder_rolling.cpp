@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "law_util.hpp"
 #include "pavedem/contact/binder_film.hpp"
+#include "pavedem/contact/hertz_hand.hpp"
 #include "pavedem/contact/rolling.hpp"
 #include "pavedem/contact/hertz_mindlin.hpp"
 #include "pavedem/io/scene.hpp"
@@ -509,4 +511,53 @@ TEST(Rolling, HertzFamilyKernelMatchesTheScalarLawsOnAMixture) {
   // Every law carries load, and rolling resistance acts on many contacts.
   for (int l = 0; l < 3; ++l) EXPECT_GT(loaded[l], 100u) << laws[l]->name();
   EXPECT_GT(rolling, 200u);
+}
+
+TEST(Rolling, HandKernelIsBitIdenticalToTheVectorisedOneWithRollingResistance) {
+  // The AVX-512 kernel (contact/hertz_avx512.cpp) against the vectoriser's loop on the mixture's contacts, bit for
+  // bit: the whole mixed run (epsd, constant and none, six history slots), and each rolling law's row alone over
+  // all contacts (epsd only; the constant model only), from a start off a multiple of eight.
+  if (!detail::hand_hertz_available()) GTEST_SKIP() << "no AVX-512 on this processor";
+  const World w = mixed_bed();
+  const ContactSet& c = w.particle_contacts();
+  const auto& laws = w.interactions.laws();
+  const std::size_t n = c.size();
+  ASSERT_EQ(c.stride, 6);
+  std::vector<double> rows(laws.size() * kFamilyRow);
+  const PairFamily* family = nullptr;
+  for (std::size_t l = 0; l < laws.size(); ++l) family = laws[l]->pair_family(rows.data() + kFamilyRow * l);
+  auto same = [](const auto& a, const auto& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+  };
+  for (int only : {-1, 0, 2}) {  // -1: the mixture; else that law's row for every contact
+    SCOPED_TRACE(testing::Message() << "law " << only);
+    PairOut hand, loop;
+    const std::int16_t* L = only < 0 ? c.law.data() : nullptr;
+    const double* r = only < 0 ? rows.data() : rows.data() + kFamilyRow * only;
+    const int nrows = only < 0 ? static_cast<int>(laws.size()) : 1;
+    const PairBatch bh = hand.batch(w), bl = loop.batch(w);
+    family->kernel(bh, 0, 5, L, r, nrows);
+    family->kernel(bh, 5, n, L, r, nrows);
+    detail::set_hand_kernels(false);
+    family->kernel(bl, 0, 5, L, r, nrows);
+    family->kernel(bl, 5, n, L, r, nrows);
+    detail::set_hand_kernels(true);
+    EXPECT_TRUE(same(hand.h, loop.h));
+    EXPECT_TRUE(same(hand.f, loop.f));
+    EXPECT_TRUE(same(hand.ti, loop.ti));
+    EXPECT_TRUE(same(hand.tj, loop.tj));
+    EXPECT_TRUE(same(hand.fn, loop.fn));
+    EXPECT_TRUE(same(hand.en, loop.en));
+    EXPECT_TRUE(same(hand.act, loop.act));
+    // not an empty comparison: rolling torques on many contacts (ti is not li n x F alone)
+    std::size_t rolling = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (hand.act[k] != 1) continue;
+      const Vec3 d = (w.particles.x[c.j[k]] - w.particles.x[c.i[k]]);
+      const Vec3 lever = d.normalized().cross(hand.f[k]);
+      const double li = hand.ti[k].dot(lever) / (lever.squaredNorm() + 1e-300);
+      rolling += (hand.ti[k] - li * lever).norm() > 1e-9 * hand.ti[k].norm() + 1e-300;
+    }
+    EXPECT_GT(rolling, 100u);
+  }
 }

@@ -1,18 +1,21 @@
-// The Hertz-Mindlin particle-particle kernel of hertz_kernel.cpp (no rolling resistance, three history slots) written
-// with AVX-512 intrinsics, eight contacts per vector. It performs on each contact the same IEEE operations in the
-// same order as the vectoriser's loop (hertz_block), so the two give bit-identical results (tests/test_engine.cpp,
-// Contacts.HandKernelIsBitIdenticalToTheVectorisedOne); what it does differently is how it reaches memory:
+// The Hertz family's particle-particle kernel of hertz_kernel.cpp (Hertz-Mindlin with and without rolling
+// resistance) written with AVX-512 intrinsics, eight contacts per vector. It performs on each contact the same IEEE
+// operations in the same order as the vectoriser's loop (hertz_block), so the two give bit-identical results
+// (Contacts.HandKernelIsBitIdenticalToTheVectorisedOne in tests/test_engine.cpp, and
+// Rolling.HandKernelIsBitIdenticalToTheVectorisedOneWithRollingResistance in tests/test_binder_rolling.cpp); what it
+// does differently is how it reaches memory:
 //
 // - a particle's position, velocity or spin (three doubles of a Vec3 array) is read with one masked 256-bit load per
 //   lane and eight such rows are transposed in registers (4 inserts, 4 unpacks, 3 permutes), where the vectoriser
 //   loads and inserts each of the 24 doubles on its own;
 // - the contact's history, force and torques (three doubles per contact, contiguous over eight contacts) are read
-//   and written as three full vectors, de- and re-interleaved by permutes;
+//   and written as three full vectors, de- and re-interleaved by permutes (history with a longer stride, as with
+//   epsd rolling resistance, row by row);
 // - one pass over eight contacts in registers, instead of block arrays written by one loop and read by the next;
 // - the slip branch (four divisions and a square root) is computed only when a lane of the eight slides.
 //
-// Built for AVX-512 F/VL/DQ/BW with a target attribute and called only when the processor has them
-// (hand_hertz_available()); hertz_kernel.cpp keeps the tails of fewer than eight contacts and every other case.
+// Built for AVX-512 F/VL/DQ/BW with a target pragma and called only when the processor has them
+// (hand_hertz_available()); hertz_kernel.cpp keeps the tails of fewer than eight contacts.
 #include "pavedem/contact/hertz_hand.hpp"
 
 #include <cstdint>
@@ -93,6 +96,32 @@ PAVEDEM_AVX512 void store_triples(double* __restrict p, __m512d x, __m512d y, __
   _mm512_storeu_pd(p + 16, o2);
 }
 
+/// x, y and z of the triples at p + stride (c + k), k = 0..7 (history slots of contacts with a longer stride).
+PAVEDEM_AVX512 void load_rows(const double* __restrict p, long stride, __m512d& x, __m512d& y, __m512d& z) {
+  auto row = [&](int k) { return _mm256_maskz_loadu_pd(0x7, p + stride * k); };
+  const __m512d a04 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(4), 1);
+  const __m512d a15 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(5), 1);
+  const __m512d a26 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(2)), row(6), 1);
+  const __m512d a37 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(3)), row(7), 1);
+  const __m512d t0 = _mm512_unpacklo_pd(a04, a15), t1 = _mm512_unpackhi_pd(a04, a15);
+  const __m512d t2 = _mm512_unpacklo_pd(a26, a37), t3 = _mm512_unpackhi_pd(a26, a37);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
+  x = _mm512_permutex2var_pd(t0, lo, t2);
+  y = _mm512_permutex2var_pd(t1, lo, t3);
+  z = _mm512_permutex2var_pd(t0, hi, t2);
+}
+
+/// Writes x, y and z of lane k at p + stride k, k = 0..7, leaving the doubles between them alone.
+PAVEDEM_AVX512 void store_rows(double* __restrict p, long stride, __m512d x, __m512d y, __m512d z) {
+  for (int k = 0; k < 4; ++k) {
+    // lanes k and k + 4: x y z - in each 256-bit half
+    const __m512d xy = _mm512_permutex2var_pd(x, _mm512_setr_epi64(k, 8 + k, 0, 0, k + 4, 12 + k, 0, 0), y);
+    const __m512d r = _mm512_permutex2var_pd(xy, _mm512_setr_epi64(0, 1, 8 + k, 3, 4, 5, 12 + k, 7), z);
+    _mm256_mask_storeu_pd(p + stride * k, 0x7, _mm512_castpd512_pd256(r));
+    _mm256_mask_storeu_pd(p + stride * (k + 4), 0x7, _mm512_extractf64x4_pd(r, 1));
+  }
+}
+
 PAVEDEM_AVX512 __m512d vmul(__m512d a, __m512d b) { return _mm512_mul_pd(a, b); }
 PAVEDEM_AVX512 __m512d vadd(__m512d a, __m512d b) { return _mm512_add_pd(a, b); }
 PAVEDEM_AVX512 __m512d vsub(__m512d a, __m512d b) { return _mm512_sub_pd(a, b); }
@@ -110,7 +139,9 @@ PAVEDEM_AVX512 __m512d row_value(const double* __restrict T, __m256i li, int fie
     return _mm512_i32gather_pd(_mm256_add_epi32(li, _mm256_set1_epi32(field)), T, 8);
 }
 
-template <bool kUniform, bool kLoads>
+/// kRoll as in hertz_block (hertz_kernel.cpp): 0 no rolling resistance, 1 the constant model only, 2 both models
+/// (history slots 3-5 hold the epsd spring torque). kStride3: the history stride is 3, else b.stride.
+template <bool kUniform, bool kLoads, int kRoll, bool kStride3>
 void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* __restrict L,
             const double* __restrict T) {
   const double* __restrict X = b.x->data();
@@ -129,6 +160,8 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
   double* __restrict CN = b.damping;
   double* __restrict EN = b.energy;
   std::uint8_t* __restrict A = b.active;
+  constexpr bool kRolling = kRoll > 0;
+  const long stride = kStride3 ? 3 : b.stride;
   const __m512d zero = _mm512_setzero_pd(), one = _mm512_set1_pd(1.0), half = _mm512_set1_pd(0.5);
   const __m512d dt = _mm512_set1_pd(b.dt), two = _mm512_set1_pd(2.0), eight = _mm512_set1_pd(8.0);
   const __m512d four_thirds = _mm512_set1_pd(4.0 / 3.0), p4 = _mm512_set1_pd(0.4);
@@ -163,7 +196,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
     const __m512d nx = vmul(dx, inv), ny = vmul(dy, inv), nz = vmul(dz, inv);
     const __m512d ov = _mm512_maskz_sub_pd(in, rs, dist);
     const __m512d li = vsub(ri, vmul(half, ov)), lj = vsub(rj, vmul(half, ov));
-    __m512d ax, ay, az;
+    __m512d ax, ay, az, ox, oy, oz;  // o: w_i - w_j, for rolling resistance
     {
       __m512d wix, wiy, wiz, wjx, wjy, wjz;
       load3(W, I + c, wix, wiy, wiz);
@@ -171,6 +204,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
       ax = vadd(vmul(li, wix), vmul(lj, wjx));
       ay = vadd(vmul(li, wiy), vmul(lj, wjy));
       az = vadd(vmul(li, wiz), vmul(lj, wjz));
+      if constexpr (kRolling) ox = vsub(wix, wjx), oy = vsub(wiy, wjy), oz = vsub(wiz, wjz);
     }
     __m512d vx, vy, vz;
     {
@@ -196,7 +230,10 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
     // tangential spring: rotated into the tangent plane keeping its length, advanced, capped (tangential.hpp)
     const __m512d shear_ratio = row_value<kUniform>(T, lrow, 3), mu = row_value<kUniform>(T, lrow, 4);
     __m512d hx, hy, hz;
-    load_triples(H + 3 * c, hx, hy, hz);
+    if constexpr (kStride3)
+      load_triples(H + 3 * c, hx, hy, hz);
+    else
+      load_rows(H + stride * c, stride, hx, hy, hz);
     const __m512d len0 = dot(hx, hy, hz, hx, hy, hz);
     const __m512d hn = dot(hx, hy, hz, nx, ny, nz);
     hx = vsub(hx, vmul(hn, nx));
@@ -244,41 +281,124 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
     fy = _mm512_maskz_mov_pd(in, fy);
     fz = _mm512_maskz_mov_pd(in, fz);
     fn = _mm512_maskz_mov_pd(in, fn);
-    store_triples(H + 3 * c, hx, hy, hz);
+    if constexpr (kStride3)
+      store_triples(H + 3 * c, hx, hy, hz);
+    else
+      store_rows(H + stride * c, stride, hx, hy, hz);
     const __m512d Fx = vsub(fx, vmul(fn, nx)), Fy = vsub(fy, vmul(fn, ny)), Fz = vsub(fz, vmul(fn, nz));
     store_triples(F + 3 * c, Fx, Fy, Fz);
     const __m512d cx = vsub(vmul(ny, Fz), vmul(nz, Fy)), cy = vsub(vmul(nz, Fx), vmul(nx, Fz)),
                   cz = vsub(vmul(nx, Fy), vmul(ny, Fx));
-    store_triples(TI + 3 * c, vmul(li, cx), vmul(li, cy), vmul(li, cz));
-    store_triples(TJ + 3 * c, vmul(lj, cx), vmul(lj, cy), vmul(lj, cz));
+    __m512d tix = vmul(li, cx), tiy = vmul(li, cy), tiz = vmul(li, cz);
+    __m512d tjx = vmul(lj, cx), tjy = vmul(lj, cy), tjz = vmul(lj, cz);
+    __m512d en = vadd(vmul(vmul(p4, fe), ov), vmul(vmul(half, st), dot(hx, hy, hz, hx, hy, hz)));
+    en = _mm512_maskz_mov_pd(in, en);
+    if constexpr (kRolling) {
+      // Rolling resistance, as the third loop of hertz_block: rolling velocity w_r = (w_i - w_j) less its part
+      // along n, cap mu_r R* F_n; epsd: a spring on the rolling rotation, capped, with a dashpot below the cap;
+      // constant: -cap w_r / |w_r|. i gets the torque, j its opposite.
+      const __m512d mu_r = row_value<kUniform>(T, lrow, 5), cr = row_value<kUniform>(T, lrow, 6);
+      const __m512d on = dot(nx, ny, nz, ox, oy, oz);
+      const __m512d wx = vsub(ox, vmul(nx, on)), wy = vsub(oy, vmul(ny, on)), wz = vsub(oz, vmul(nz, on));
+      const __m512d cap_r = vmul(vmul(mu_r, reff), _mm512_abs_pd(fn));
+      const __m512d w = _mm512_sqrt_pd(dot(wx, wy, wz, wx, wy, wz));
+      const __mmask8 wpos = _mm512_cmp_pd_mask(w, zero, _CMP_GT_OQ);
+      const __m512d cw = _mm512_maskz_mov_pd(wpos, _mm512_div_pd(cap_r, _mm512_mask_blend_pd(wpos, one, w)));
+      __m512d rx = _mm512_xor_pd(vmul(cw, wx), sign), ry = _mm512_xor_pd(vmul(cw, wy), sign),
+              rz = _mm512_xor_pd(vmul(cw, wz), sign);  // the constant model's torque
+      if constexpr (kRoll == 2) {
+        const __mmask8 epsd = _mm512_cmp_pd_mask(row_value<kUniform>(T, lrow, 7), zero, _CMP_NEQ_UQ);
+        __m512d mx, my, mz;
+        load_rows(H + stride * c + 3, stride, mx, my, mz);
+        const __m512d len0r = dot(mx, my, mz, mx, my, mz);
+        const __m512d mn = dot(nx, ny, nz, mx, my, mz);
+        const __m512d qx = vsub(mx, vmul(nx, mn)), qy = vsub(my, vmul(ny, mn)), qz = vsub(mz, vmul(nz, mn));
+        const __m512d len1r = dot(qx, qy, qz, qx, qy, qz);
+        const __mmask8 l1 = _mm512_cmp_pd_mask(len1r, zero, _CMP_GT_OQ);
+        const __mmask8 l0 = _mm512_cmp_pd_mask(len0r, zero, _CMP_GT_OQ);
+        const __m512d scr = _mm512_sqrt_pd(_mm512_div_pd(len0r, _mm512_mask_blend_pd(l1, one, len1r)));
+        // len0 > 0 ? (len1 > 0 ? q sc : q) : m
+        mx = _mm512_mask_blend_pd(l0, mx, _mm512_mask_blend_pd(l1, qx, vmul(qx, scr)));
+        my = _mm512_mask_blend_pd(l0, my, _mm512_mask_blend_pd(l1, qy, vmul(qy, scr)));
+        mz = _mm512_mask_blend_pd(l0, mz, _mm512_mask_blend_pd(l1, qz, vmul(qz, scr)));
+        const __m512d kr =
+            vmul(vmul(vmul(vmul(vmul(_mm512_set1_pd(2.25), sn), mu_r), mu_r), reff), reff);
+        const __m512d krdt = vmul(kr, dt);
+        mx = vsub(mx, vmul(krdt, wx));
+        my = vsub(my, vmul(krdt, wy));
+        mz = vsub(mz, vmul(krdt, wz));
+        const __m512d m2 = dot(mx, my, mz, mx, my, mz);
+        const __mmask8 full = _mm512_cmp_pd_mask(m2, vmul(cap_r, cap_r), _CMP_GT_OQ);
+        const __m512d mc = _mm512_div_pd(cap_r, _mm512_sqrt_pd(_mm512_mask_blend_pd(full, one, m2)));
+        mx = _mm512_mask_blend_pd(full, mx, vmul(mx, mc));
+        my = _mm512_mask_blend_pd(full, my, vmul(my, mc));
+        mz = _mm512_mask_blend_pd(full, mz, vmul(mz, mc));
+        const __m512d ncr = _mm512_xor_pd(cr, sign);  // -C_r
+        const __m512d ex = vadd(mx, _mm512_maskz_mov_pd(~full, vmul(ncr, wx))),
+                      ey = vadd(my, _mm512_maskz_mov_pd(~full, vmul(ncr, wy))),
+                      ez = vadd(mz, _mm512_maskz_mov_pd(~full, vmul(ncr, wz)));
+        const __mmask8 on_epsd = in & epsd;
+        store_rows(H + stride * c + 3, stride, _mm512_maskz_mov_pd(on_epsd, mx), _mm512_maskz_mov_pd(on_epsd, my),
+                   _mm512_maskz_mov_pd(on_epsd, mz));
+        rx = _mm512_mask_blend_pd(epsd, rx, ex);
+        ry = _mm512_mask_blend_pd(epsd, ry, ey);
+        rz = _mm512_mask_blend_pd(epsd, rz, ez);
+        const __mmask8 krpos = _mm512_cmp_pd_mask(kr, zero, _CMP_GT_OQ);
+        const __m512d er = _mm512_div_pd(vmul(half, dot(mx, my, mz, mx, my, mz)), _mm512_mask_blend_pd(krpos, one, kr));
+        en = vadd(en, _mm512_maskz_mov_pd(on_epsd & krpos, er));
+      } else {
+        en = vadd(en, zero);  // as the loop's EN += 0
+      }
+      rx = _mm512_maskz_mov_pd(in, rx);
+      ry = _mm512_maskz_mov_pd(in, ry);
+      rz = _mm512_maskz_mov_pd(in, rz);
+      tix = vadd(tix, rx), tiy = vadd(tiy, ry), tiz = vadd(tiz, rz);
+      tjx = vsub(tjx, rx), tjy = vsub(tjy, ry), tjz = vsub(tjz, rz);
+    }
+    store_triples(TI + 3 * c, tix, tiy, tiz);
+    store_triples(TJ + 3 * c, tjx, tjy, tjz);
     _mm512_storeu_pd(FN + c, fn);
     if constexpr (kLoads) {
       _mm512_storeu_pd(SN + c, _mm512_maskz_mov_pd(in, sn));
       _mm512_storeu_pd(CN + c, _mm512_maskz_mov_pd(in, cn));
     }
-    const __m512d en = vadd(vmul(vmul(p4, fe), ov), vmul(vmul(half, st), dot(hx, hy, hz, hx, hy, hz)));
-    _mm512_storeu_pd(EN + c, _mm512_maskz_mov_pd(in, en));
+    _mm512_storeu_pd(EN + c, en);
     _mm_storel_epi64(reinterpret_cast<__m128i*>(A + c), _mm_maskz_mov_epi8(in, _mm_set1_epi8(1)));
+  }
+}
+
+template <int kRoll, bool kStride3>
+void hertz8_any(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law, const double* rows) {
+  if (law) {
+    if (b.stiffness)
+      hertz8<false, true, kRoll, kStride3>(b, begin, end, law, rows);
+    else
+      hertz8<false, false, kRoll, kStride3>(b, begin, end, law, rows);
+  } else {
+    if (b.stiffness)
+      hertz8<true, true, kRoll, kStride3>(b, begin, end, nullptr, rows);
+    else
+      hertz8<true, false, kRoll, kStride3>(b, begin, end, nullptr, rows);
   }
 }
 
 }  // namespace
 
-std::size_t hand_hertz3(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law,
-                        const double* rows) {
+std::size_t hand_hertz(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law,
+                       const double* rows, int roll) {
   const std::size_t n = (end - begin) / 8 * 8;
   if (n == 0) return begin;
-  if (law) {
-    if (b.stiffness)
-      hertz8<false, true>(b, begin, begin + n, law, rows);
-    else
-      hertz8<false, false>(b, begin, begin + n, law, rows);
-  } else {
-    if (b.stiffness)
-      hertz8<true, true>(b, begin, begin + n, nullptr, rows);
-    else
-      hertz8<true, false>(b, begin, begin + n, nullptr, rows);
-  }
+  const bool s3 = b.stride == 3;
+  if (roll == 0 && s3)
+    hertz8_any<0, true>(b, begin, begin + n, law, rows);
+  else if (roll == 0)
+    hertz8_any<0, false>(b, begin, begin + n, law, rows);
+  else if (roll == 1 && s3)
+    hertz8_any<1, true>(b, begin, begin + n, law, rows);
+  else if (roll == 1)
+    hertz8_any<1, false>(b, begin, begin + n, law, rows);
+  else
+    hertz8_any<2, false>(b, begin, begin + n, law, rows);
   return begin + n;
 }
 
@@ -287,7 +407,7 @@ std::size_t hand_hertz3(const PairBatch& b, std::size_t begin, std::size_t end, 
 #else
 
 bool hand_hertz_available() { return false; }
-std::size_t hand_hertz3(const PairBatch&, std::size_t begin, std::size_t, const std::int16_t*, const double*) {
+std::size_t hand_hertz(const PairBatch&, std::size_t begin, std::size_t, const std::int16_t*, const double*, int) {
   return begin;
 }
 

@@ -1,6 +1,6 @@
-// The Hertz family's kernel written with AVX-512 intrinsics (contact/hertz_avx512.cpp): the case without rolling
-// resistance and with three history slots, bit-identical to the vectoriser's loop of hertz_kernel.cpp, which calls it
-// for all but the last few contacts of a run when the processor has AVX-512.
+// The Hertz family's kernel written with AVX-512 intrinsics (contact/hertz_avx512.cpp), bit-identical to the
+// vectoriser's loop of hertz_kernel.cpp, which calls it for all but the last few contacts of a run when the
+// processor has AVX-512.
 #pragma once
 
 #include <cstddef>
@@ -17,10 +17,11 @@ bool hand_hertz_available();
 /// vectoriser's loop. Not thread-safe: call it between steps.
 void set_hand_kernels(bool on);
 /// Evaluates contacts [begin, begin + 8 k) of `b`, the largest multiple of eight that fits in [begin, end), with the
-/// Hertz-Mindlin row `rows` (law null) or rows + kFamilyRow * law[c]; b.stride must be 3 and no law may have rolling
-/// resistance. Returns where it stopped: the caller evaluates the rest.
-std::size_t hand_hertz3(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law,
-                        const double* rows);
+/// Hertz family's row `rows` (law null) or rows + kFamilyRow * law[c]. `roll` as hertz_kernel.cpp's rolling_in():
+/// 0 no law has rolling resistance, 1 the constant model only, 2 epsd as well (b.stride >= 6). Returns where it
+/// stopped: the caller evaluates the rest.
+std::size_t hand_hertz(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law,
+                       const double* rows, int roll);
 
 }  // namespace detail
 }  // namespace pavedem

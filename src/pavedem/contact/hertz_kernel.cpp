@@ -323,18 +323,18 @@ int rolling_in(const PairBatch& b, const double* rows, int nrows) {
 void hertz_family_kernel(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
                          const double* rows, int nrows) {
   const int roll = rolling_in(b, rows, L ? nrows : 1);
+  // The hand-written AVX-512 kernel takes whole groups of eight contacts, this file's loop the rest: the same
+  // operations on every contact, so the split does not change a result.
+  const std::size_t mid = detail::hand_hertz_available() ? detail::hand_hertz(b, begin, end, L, rows, roll) : begin;
+  if (mid == end) return;
   if (roll == 2)
-    hertz_rolling(b, begin, end, L, rows);
+    hertz_rolling(b, mid, end, L, rows);
   else if (roll == 1)
-    hertz_rolling_constant(b, begin, end, L, rows);
-  else if (b.stride == 3) {
-    // The hand-written AVX-512 kernel takes whole groups of eight contacts, this file's loop the rest: the same
-    // operations on every contact, so the split does not change a result.
-    const std::size_t mid = detail::hand_hertz_available() ? detail::hand_hertz3(b, begin, end, L, rows) : begin;
-    if (mid < end) hertz_stride3(b, mid, end, L, rows);
-  }
+    hertz_rolling_constant(b, mid, end, L, rows);
+  else if (b.stride == 3)
+    hertz_stride3(b, mid, end, L, rows);
   else
-    hertz_any(b, begin, end, L, rows);
+    hertz_any(b, mid, end, L, rows);
 }
 
 const PairFamily kHertzFamily{hertz_family_kernel};

@@ -62,6 +62,32 @@ struct PairBatch {
   double dt;
 };
 
+struct Wall;
+
+/// The particle-wall contacts of one step (world/contacts.hpp), for a law's wall loop: contact k is between particle
+/// i[k] and walls[wall[k]]; `active` as in PairBatch. Every array is written for each contact evaluated.
+struct WallBatch {
+  const Vec3* x;
+  const Vec3* v;
+  const Vec3* omega;
+  const double* radius;
+  const double* mass;
+  const std::uint32_t* i;
+  const std::uint32_t* wall;
+  const Wall* walls;
+  double* history;
+  int stride;
+  Vec3* force;
+  Vec3* torque_i;  ///< on the particle about its centre
+  Vec3* torque_j;  ///< on the wall about its point
+  double* normal_force;
+  double* stiffness;
+  double* damping;
+  double* energy;
+  std::uint8_t* active;
+  double dt;
+};
+
 /// Doubles in one law's row of constants for a family kernel (PairFamily).
 inline constexpr int kFamilyRow = 8;
 
@@ -112,6 +138,10 @@ class ContactLaw {
   /// compute() through the virtual table for each; laws derived from ContactLawImpl get the same loop with their
   /// evaluate() inlined (contact/pair_kernel.hpp).
   virtual void pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const;
+  /// Evaluates the particle-wall contacts [begin, end) of `b`, which all use this law: the same loop as
+  /// pair_batch(), with the wall's shape (Wall::probe) and its velocity at the contact point
+  /// (contact/wall_kernel.hpp).
+  virtual void wall_batch(const WallBatch& b, std::size_t begin, std::size_t end) const;
   /// The family whose kernel evaluates this law's particle pairs together with other members' (World uses it for
   /// every run of contacts whose laws share it), and this law's row of kFamilyRow constants, written to `row`;
   /// null (the default): none, pair_batch() takes each run of this law. Valid after prepare().

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "pavedem/contact/law.hpp"
+#include "pavedem/contact/wall_kernel.hpp"
 
 namespace pavedem {
 
@@ -58,7 +59,7 @@ inline void pair_loop(const PairBatch& b, std::size_t begin, std::size_t end, do
 }
 
 /// Base for laws with a non-virtual, inlinable `void evaluate(const ContactKinematics&, double*, ContactResult&)
-/// const`: provides compute() and a pair_batch() with evaluate() inlined into the loop.
+/// const`: provides compute(), and a pair_batch() and a wall_batch() with evaluate() inlined into the loop.
 template <class Derived>
 class ContactLawImpl : public ContactLaw {
  public:
@@ -68,6 +69,11 @@ class ContactLawImpl : public ContactLaw {
   void pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const override {
     const Derived& law = *static_cast<const Derived*>(this);
     pair_loop(b, begin, end, law.reach(),
+              [&law](const ContactKinematics& k, double* h, ContactResult& r) { law.evaluate(k, h, r); });
+  }
+  void wall_batch(const WallBatch& b, std::size_t begin, std::size_t end) const override {
+    const Derived& law = *static_cast<const Derived*>(this);
+    wall_loop(b, begin, end, law.reach(),
               [&law](const ContactKinematics& k, double* h, ContactResult& r) { law.evaluate(k, h, r); });
   }
 };

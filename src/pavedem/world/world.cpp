@@ -318,43 +318,20 @@ void World::pair_range(const PairBatch& batch, std::size_t a, std::size_t end) c
 }
 
 void World::wall_range(std::size_t k0, std::size_t k1) {
+  // Each run of contacts with one law goes through that law's wall loop (its force inlined, contact/wall_kernel.hpp).
   const Particles& P = particles;
   const auto& laws = interactions.laws();
-  for (std::size_t k = k0; k < k1; ++k) {
-    const std::uint32_t i = pw_.i[k];
-    const Wall& w = walls[pw_.j[k]];
-    const ContactLaw& law = *laws[pw_.law[k]];
-    double* hist = pw_.history.data() + k * pw_.stride;
-    ContactKinematics kin;
-    const double ri = P.radius[i];
-    if (!w.probe(P.x[i], ri, law.reach(), kin.overlap, kin.normal)) {
-      if (pw_.active[k]) {
-        std::fill_n(hist, pw_.stride, 0.0);
-        pw_.force[k].setZero();
-        pw_.torque_i[k].setZero();
-        pw_.torque_j[k].setZero();
-        pw_.normal_force[k] = pw_.stiffness[k] = pw_.damping[k] = pw_.energy[k] = 0.0;
-        pw_.active[k] = 0;
-      }
-      continue;
-    }
-    const double li = ri - 0.5 * kin.overlap;
-    const Vec3 cp = P.x[i] + li * kin.normal;  // contact point
-    kin.rel_velocity = P.v[i] + P.omega[i].cross(li * kin.normal) - w.velocity_at(cp);
-    kin.rel_omega = P.omega[i] - w.omega;
-    kin.radius_eff = ri;
-    kin.mass_eff = P.mass[i];
-    kin.dt = dt_;
-    ContactResult res;
-    law.compute(kin, hist, res);
-    pw_.force[k] = res.force;
-    pw_.torque_i[k] = li * kin.normal.cross(res.force) + res.torque;
-    pw_.torque_j[k] = (cp - w.point).cross(-res.force) - res.torque;
-    pw_.normal_force[k] = res.normal_force;
-    pw_.stiffness[k] = res.stiffness;
-    pw_.damping[k] = res.damping;
-    pw_.energy[k] = res.energy;
-    pw_.active[k] = res.active ? 1 : 2;
+  const WallBatch b{P.x.data(),          P.v.data(),           P.omega.data(),        P.radius.data(),
+                    P.mass.data(),       pw_.i.data(),         pw_.j.data(),          walls.data(),
+                    pw_.history.data(),  pw_.stride,           pw_.force.data(),      pw_.torque_i.data(),
+                    pw_.torque_j.data(), pw_.normal_force.data(), pw_.stiffness.data(), pw_.damping.data(),
+                    pw_.energy.data(),   pw_.active.data(),    dt_};
+  for (std::size_t k = k0; k < k1;) {
+    const std::int16_t l = pw_.law[k];
+    std::size_t e = k + 1;
+    while (e < k1 && pw_.law[e] == l) ++e;
+    laws[l]->wall_batch(b, k, e);
+    k = e;
   }
 }
 
