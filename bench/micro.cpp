@@ -1,5 +1,6 @@
-// pavedem_micro: Google Benchmark micro-benchmarks of the engine's hot kernels, through the library's public API only
-// (docs/benchmarks.md, "Micro-benchmarks"). Built by bench/CMakeLists.txt when Google Benchmark is installed.
+// pavedem_micro: Google Benchmark micro-benchmarks of the engine's hot kernels, through the library's public API and
+// its detail::set_hand_kernels switch (docs/benchmarks.md, "Micro-benchmarks"). Built by bench/CMakeLists.txt when
+// Google Benchmark is installed.
 //
 //   pavedem_micro [--benchmark_filter=REGEX] [--benchmark_min_time=0.5] ...   (one OpenMP thread unless
 //                                                                            OMP_NUM_THREADS is set)
@@ -12,7 +13,10 @@
 //                   random_fill's random order). This is step 4 (a rebuild).
 //   PairBatch/*     HertzMindlinLaw::pair_batch over every candidate pair of a settled bed: the contact force loop
 //                   of step 5 (geometry, Hertz-Mindlin with tangential history, per-contact results), without the
-//                   per-particle accumulation, which the public API does not expose.
+//                   per-particle accumulation, which the public API does not expose. PairBatch_HertzMindlin runs
+//                   the kernel the engine picks (the AVX-512 intrinsics of contact/hertz_avx512.cpp where the
+//                   processor has them); PairBatch_HertzMindlinLoop switches that off (detail::set_hand_kernels):
+//                   the vectoriser's loop of contact/hertz_kernel.cpp, which gives the same bits.
 //   StepFree/*      World::step() on spheres far apart, no walls, no gravity: no contacts and no rebuilds, so it
 //                   times the integration (half kicks, drift, rotation), the rebuild test and the empty force pass.
 //   StepBed/*       World::step() on a settled bed of d = 4 mm spheres in a box with five walls (the dense bed's
@@ -34,6 +38,7 @@
 #include <utility>
 #include <vector>
 
+#include "pavedem/contact/hertz_hand.hpp"
 #include "pavedem/contact/hertz_mindlin.hpp"
 #include "pavedem/core/rng.hpp"
 #include "pavedem/neighbor/neighbor.hpp"
@@ -212,7 +217,7 @@ BENCHMARK(BM_Neighbor_Brute_Poly10)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicr
 // The candidate pairs and their tangential history are copied out of a settled bed; the law's batch kernel then
 // evaluates them all against the bed's particle state, writing into arrays of our own, as compute_forces() does.
 // The history keeps accumulating from call to call, as it would over as many steps of a resting bed.
-void BM_PairBatch_HertzMindlin(benchmark::State& st) {
+void pair_batch(benchmark::State& st, bool hand) {
   World& w = settled_bed(static_cast<std::size_t>(st.range(0)));
   const ContactSet& cs = w.particle_contacts();
   const std::size_t m = cs.size();
@@ -228,11 +233,14 @@ void BM_PairBatch_HertzMindlin(benchmark::State& st) {
               .stiffness = nullptr, .damping = nullptr, .energy = en.data(), .active = active.data(),
               .dt = w.dt()};
   const ContactLaw& law = *w.interactions.laws().at(0);
+  detail::set_hand_kernels(hand);
   for (auto _ : st) {
     law.pair_batch(b, 0, m);
     benchmark::DoNotOptimize(force.data());
     benchmark::ClobberMemory();
   }
+  detail::set_hand_kernels(true);
+  st.counters["hand"] = hand && detail::hand_hertz_available() ? 1.0 : 0.0;
   std::size_t loaded = 0;
   for (std::uint8_t a : active) loaded += a == 1;
   st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(m));
@@ -240,7 +248,10 @@ void BM_PairBatch_HertzMindlin(benchmark::State& st) {
   st.counters["pairs"] = static_cast<double>(m);
   st.counters["loaded_share"] = m ? static_cast<double>(loaded) / static_cast<double>(m) : 0.0;
 }
+void BM_PairBatch_HertzMindlin(benchmark::State& st) { pair_batch(st, true); }
+void BM_PairBatch_HertzMindlinLoop(benchmark::State& st) { pair_batch(st, false); }
 BENCHMARK(BM_PairBatch_HertzMindlin)->Arg(2000)->Arg(10000)->Arg(30000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PairBatch_HertzMindlinLoop)->Arg(2000)->Arg(10000)->Arg(30000)->Unit(benchmark::kMicrosecond);
 
 // ---- whole steps ----------------------------------------------------------------------------------------------------
 void step_counters(benchmark::State& st, World& w, std::uint64_t rebuilds0) {
