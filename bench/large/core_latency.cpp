@@ -31,16 +31,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "core_latency: needs two different cpus and a positive count\n");
     return 2;
   }
-  bool pinned = true;
+  bool pinned_b = false;  // written by the other thread before the hand-offs, read after join()
   std::thread other([&] {
-    pinned = pin(b) && pinned;
+    pinned_b = pin(b);
     for (long k = 0; k < n; ++k) {
       while (flag.load(std::memory_order_acquire) != 2 * k + 1) {
       }
       flag.store(2 * k + 2, std::memory_order_release);
     }
   });
-  if (!pin(a)) pinned = false;
+  const bool pinned_a = pin(a);
   const auto t0 = std::chrono::steady_clock::now();
   for (long k = 0; k < n; ++k) {
     flag.store(2 * k + 1, std::memory_order_release);
@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   }
   const auto t1 = std::chrono::steady_clock::now();
   other.join();
-  if (!pinned) {
+  if (!pinned_a || !pinned_b) {
     std::fprintf(stderr, "core_latency: could not pin to cpus %d and %d\n", a, b);
     return 1;
   }
