@@ -23,6 +23,8 @@
 #                    the rounds take turns on the cores. This VM's two cores differ in speed by up to 25 %, and an
 #                    unpinned process may land on either or move between them, so unpinned rounds mix cores.
 #                    Empty (the default): not pinned.
+# Before each pavedem run on more than one thread, bench/large/core_latency.sh times one cache line's round trip
+# between cpus 0 and 1; it goes into that row's "how timed" column.
 set -u -o pipefail
 
 if [ $# -ne 3 ]; then
@@ -63,6 +65,13 @@ pinned() { # threads cmd...
   if [ "$t" = 1 ] && [ -n "$(core)" ]; then taskset -c "$(core)" "$@"; else "$@"; fi
 }
 on_core() { [ -n "$(core)" ] && [ "$1" = 1 ] && echo ", cpu $(core)"; }
+# Before a run on more than one thread: the round trip of one cache line between cpus 0 and 1
+# (bench/large/core_latency.sh), which bounds what a second thread can give on a VM; empty on one cpu.
+latency() {
+  [ "$1" -gt 1 ] && [ "$(nproc)" -gt 1 ] || return 0
+  local l
+  l=$(bash "$ROOT/bench/large/core_latency.sh" 0 1 1000000 2>/dev/null | grep -o '[0-9.]* ns') && echo ", cpus 0-1 round trip $l"
+}
 row() { printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$6" "$7" "$8" "${9:--}" "$ROUND" >>"$ROWS"; }
 
 [ -x /usr/bin/time ] || { echo "run_peers: /usr/bin/time is missing: apt-get install -y time" >&2; exit 1; }
@@ -110,10 +119,11 @@ for ROUND in $(seq "$ROUNDS"); do
 if ! skipped pavedem; then
   for t in $THREADS; do
     say "pavedem_bench, $t thread(s)"
+    lat=$(latency "$t")
     if pinned "$t" /usr/bin/time -v -o "pavedem_t$t.time" "$DRIVER" "$SCENE" --threads "$t" --settle "$SETTLE" --steps "$STEPS" \
       --set "spheres_from_file.path=$BED_XYZ" >"pavedem_t$t.json" 2>"pavedem_t$t.err"; then
       read -r n s sec ke < <("$PY" -c 'import json,sys; j=json.load(open(sys.argv[1])); print(j["particles"], j["steps"], j["seconds"], j["kinetic_final"])' "pavedem_t$t.json")
-      row pavedem "$t" "$n" "$s" "$sec" "$(rss_kb "pavedem_t$t.time")" "$ke" "in-process timer (pavedem_bench)$(on_core "$t")" "$(cpu_pct "pavedem_t$t.time")"
+      row pavedem "$t" "$n" "$s" "$sec" "$(rss_kb "pavedem_t$t.time")" "$ke" "in-process timer (pavedem_bench)$(on_core "$t")$lat" "$(cpu_pct "pavedem_t$t.time")"
     else
       row pavedem "$t" - - - - - "failed: see $WORK/pavedem_t$t.err"
     fi
