@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -526,9 +525,6 @@ TEST(Rolling, HandKernelIsBitIdenticalToTheVectorisedOneWithRollingResistance) {
   std::vector<double> rows(laws.size() * kFamilyRow);
   const PairFamily* family = nullptr;
   for (std::size_t l = 0; l < laws.size(); ++l) family = laws[l]->pair_family(rows.data() + kFamilyRow * l);
-  auto same = [](const auto& a, const auto& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
-  };
   for (int only : {-1, 0, 2}) {  // -1: the mixture; else that law's row for every contact
     SCOPED_TRACE(testing::Message() << "law " << only);
     PairOut hand, loop;
@@ -542,13 +538,7 @@ TEST(Rolling, HandKernelIsBitIdenticalToTheVectorisedOneWithRollingResistance) {
     family->kernel(bl, 0, 5, L, r, nrows);
     family->kernel(bl, 5, n, L, r, nrows);
     detail::set_hand_kernels(true);
-    EXPECT_TRUE(same(hand.h, loop.h));
-    EXPECT_TRUE(same(hand.f, loop.f));
-    EXPECT_TRUE(same(hand.ti, loop.ti));
-    EXPECT_TRUE(same(hand.tj, loop.tj));
-    EXPECT_TRUE(same(hand.fn, loop.fn));
-    EXPECT_TRUE(same(hand.en, loop.en));
-    EXPECT_TRUE(same(hand.act, loop.act));
+    expect_same_pair_results(hand, loop);
     // not an empty comparison: rolling torques on many contacts (ti is not li n x F alone)
     std::size_t rolling = 0;
     for (std::size_t k = 0; k < n; ++k) {

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
-#include <cstring>
 #include <string>
 
 #include "pavedem/scenario/fill.hpp"
@@ -427,23 +426,14 @@ TEST(Contacts, HandKernelIsBitIdenticalToTheVectorisedOne) {
     detail::set_hand_kernels(true);
     return o;
   };
-  auto same = [](const auto& a, const auto& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
-  };
   for (bool loads : {false, true})
     for (bool mixed : {false, true}) {
       SCOPED_TRACE(testing::Message() << "loads " << loads << ", mixed " << mixed);
       const Out a = run(true, loads, mixed), b = run(false, loads, mixed);
-      EXPECT_TRUE(same(a.h, b.h));
-      EXPECT_TRUE(same(a.f, b.f));
-      EXPECT_TRUE(same(a.ti, b.ti));
-      EXPECT_TRUE(same(a.tj, b.tj));
-      EXPECT_TRUE(same(a.fn, b.fn));
-      EXPECT_TRUE(same(a.en, b.en));
-      EXPECT_TRUE(same(a.act, b.act));
+      expect_same_pair_results(a, b);
       if (loads) {
-        EXPECT_TRUE(same(a.sn, b.sn));
-        EXPECT_TRUE(same(a.cn, b.cn));
+        EXPECT_TRUE(same_bits(a.sn, b.sn));
+        EXPECT_TRUE(same_bits(a.cn, b.cn));
       }
       // the comparison is not empty: contacts in touch, some sliding (the spring set back to the cap)
       std::size_t touching = 0, sliding = 0;

@@ -1,9 +1,11 @@
 // Small helpers for building worlds in tests without a scene file.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cmath>
+#include <cstring>
 #include <memory>
 
 #include "pavedem/contact/hertz_mindlin.hpp"
@@ -64,5 +66,24 @@ inline void open_box(World& w, double L, int material = 0) {
 }
 
 inline double sphere_mass(double rho, double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; }
+
+/// Whether two arrays hold the same bits (a kernel against its twin: -0 and +0 differ, as do NaN payloads).
+template <class V>
+bool same_bits(const V& a, const V& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(a[0])) == 0;
+}
+
+/// Expects two evaluations of one batch of particle pairs to hold the same bits in every result array that both
+/// have: springs h, force f, torques ti and tj, normal force fn, energy en and state act.
+template <class Out>
+void expect_same_pair_results(const Out& a, const Out& b) {
+  EXPECT_TRUE(same_bits(a.h, b.h)) << "history";
+  EXPECT_TRUE(same_bits(a.f, b.f)) << "force";
+  EXPECT_TRUE(same_bits(a.ti, b.ti)) << "torque on i";
+  EXPECT_TRUE(same_bits(a.tj, b.tj)) << "torque on j";
+  EXPECT_TRUE(same_bits(a.fn, b.fn)) << "normal force";
+  EXPECT_TRUE(same_bits(a.en, b.en)) << "energy";
+  EXPECT_TRUE(same_bits(a.act, b.act)) << "state";
+}
 
 }  // namespace pavedem::test
