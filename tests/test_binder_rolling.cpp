@@ -514,8 +514,8 @@ TEST(Rolling, HertzFamilyKernelMatchesTheScalarLawsOnAMixture) {
 
 TEST(Rolling, HandKernelIsBitIdenticalToTheVectorisedOneWithRollingResistance) {
   // The AVX-512 kernel (contact/hertz_avx512.cpp) against the vectoriser's loop on the mixture's contacts, bit for
-  // bit: the whole mixed run (epsd, constant and none, six history slots), and each rolling law's row alone over
-  // all contacts (epsd only; the constant model only), from a start off a multiple of eight.
+  // bit: the whole mixed run (epsd, constant and none, six history slots), and each law's row alone over all
+  // contacts (epsd only; none, with six slots; the constant model only), from a start off a multiple of eight.
   if (!detail::hand_hertz_available()) GTEST_SKIP() << "no AVX-512 on this processor";
   const World w = mixed_bed();
   const ContactSet& c = w.particle_contacts();
@@ -525,7 +525,7 @@ TEST(Rolling, HandKernelIsBitIdenticalToTheVectorisedOneWithRollingResistance) {
   std::vector<double> rows(laws.size() * kFamilyRow);
   const PairFamily* family = nullptr;
   for (std::size_t l = 0; l < laws.size(); ++l) family = laws[l]->pair_family(rows.data() + kFamilyRow * l);
-  for (int only : {-1, 0, 2}) {  // -1: the mixture; else that law's row for every contact
+  for (int only : {-1, 0, 1, 2}) {  // -1: the mixture; else that law's row for every contact (1: none, stride 6)
     SCOPED_TRACE(testing::Message() << "law " << only);
     PairOut hand, loop;
     const std::int16_t* L = only < 0 ? c.law.data() : nullptr;
@@ -548,6 +548,9 @@ TEST(Rolling, HandKernelIsBitIdenticalToTheVectorisedOneWithRollingResistance) {
       const double li = hand.ti[k].dot(lever) / (lever.squaredNorm() + 1e-300);
       rolling += (hand.ti[k] - li * lever).norm() > 1e-9 * hand.ti[k].norm() + 1e-300;
     }
-    EXPECT_GT(rolling, 100u);
+    if (only == 1)
+      EXPECT_EQ(rolling, 0u) << "stone against ball has no rolling resistance";
+    else
+      EXPECT_GT(rolling, 100u);
   }
 }
