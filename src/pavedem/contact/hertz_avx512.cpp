@@ -52,10 +52,11 @@ bool hand_hertz_available() {
 
 namespace {
 
-/// x, y and z of the Vec3s at p + 3 idx[k], k = 0..7.
-PAVEDEM_AVX512 void load3(const double* __restrict p, const std::uint32_t* __restrict idx, __m512d& x, __m512d& y,
-                          __m512d& z) {
-  auto row = [&](int k) { return _mm256_maskz_loadu_pd(0x7, p + 3 * static_cast<std::size_t>(idx[k])); };
+/// x, y and z of eight rows of three doubles, row k at at(k): one masked 256-bit load per row (the mask keeps the
+/// load inside the array), transposed in registers.
+template <class At>
+PAVEDEM_AVX512 void load_rows(At at, __m512d& x, __m512d& y, __m512d& z) {
+  auto row = [&](int k) { return _mm256_maskz_loadu_pd(0x7, at(k)); };
   const __m512d a04 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(4), 1);  // x0 y0 z0 - x4 y4 z4 -
   const __m512d a15 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(5), 1);
   const __m512d a26 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(2)), row(6), 1);
@@ -68,6 +69,17 @@ PAVEDEM_AVX512 void load3(const double* __restrict p, const std::uint32_t* __res
   x = _mm512_permutex2var_pd(t0, lo, t2);
   y = _mm512_permutex2var_pd(t1, lo, t3);
   z = _mm512_permutex2var_pd(t0, hi, t2);
+}
+
+/// x, y and z of the Vec3s at p + 3 idx[k], k = 0..7.
+PAVEDEM_AVX512 void load3(const double* __restrict p, const std::uint32_t* __restrict idx, __m512d& x, __m512d& y,
+                          __m512d& z) {
+  load_rows([&](int k) { return p + 3 * static_cast<std::size_t>(idx[k]); }, x, y, z);
+}
+
+/// x, y and z of the triples at p + stride k, k = 0..7 (history slots of contacts with a longer stride).
+PAVEDEM_AVX512 void load_strided(const double* __restrict p, long stride, __m512d& x, __m512d& y, __m512d& z) {
+  load_rows([&](int k) { return p + stride * k; }, x, y, z);
 }
 
 /// x, y and z of the eight consecutive triples at p (24 doubles).
@@ -96,23 +108,8 @@ PAVEDEM_AVX512 void store_triples(double* __restrict p, __m512d x, __m512d y, __
   _mm512_storeu_pd(p + 16, o2);
 }
 
-/// x, y and z of the triples at p + stride (c + k), k = 0..7 (history slots of contacts with a longer stride).
-PAVEDEM_AVX512 void load_rows(const double* __restrict p, long stride, __m512d& x, __m512d& y, __m512d& z) {
-  auto row = [&](int k) { return _mm256_maskz_loadu_pd(0x7, p + stride * k); };
-  const __m512d a04 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(0)), row(4), 1);
-  const __m512d a15 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(1)), row(5), 1);
-  const __m512d a26 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(2)), row(6), 1);
-  const __m512d a37 = _mm512_insertf64x4(_mm512_castpd256_pd512(row(3)), row(7), 1);
-  const __m512d t0 = _mm512_unpacklo_pd(a04, a15), t1 = _mm512_unpackhi_pd(a04, a15);
-  const __m512d t2 = _mm512_unpacklo_pd(a26, a37), t3 = _mm512_unpackhi_pd(a26, a37);
-  const __m512i lo = _mm512_setr_epi64(0, 1, 8, 9, 4, 5, 12, 13), hi = _mm512_setr_epi64(2, 3, 10, 11, 6, 7, 14, 15);
-  x = _mm512_permutex2var_pd(t0, lo, t2);
-  y = _mm512_permutex2var_pd(t1, lo, t3);
-  z = _mm512_permutex2var_pd(t0, hi, t2);
-}
-
 /// Writes x, y and z of lane k at p + stride k, k = 0..7, leaving the doubles between them alone.
-PAVEDEM_AVX512 void store_rows(double* __restrict p, long stride, __m512d x, __m512d y, __m512d z) {
+PAVEDEM_AVX512 void store_strided(double* __restrict p, long stride, __m512d x, __m512d y, __m512d z) {
   for (int k = 0; k < 4; ++k) {
     // lanes k and k + 4: x y z - in each 256-bit half
     const __m512d xy = _mm512_permutex2var_pd(x, _mm512_setr_epi64(k, 8 + k, 0, 0, k + 4, 12 + k, 0, 0), y);
@@ -233,7 +230,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
     if constexpr (kStride3)
       load_triples(H + 3 * c, hx, hy, hz);
     else
-      load_rows(H + stride * c, stride, hx, hy, hz);
+      load_strided(H + stride * c, stride, hx, hy, hz);
     const __m512d len0 = dot(hx, hy, hz, hx, hy, hz);
     const __m512d hn = dot(hx, hy, hz, nx, ny, nz);
     hx = vsub(hx, vmul(hn, nx));
@@ -284,7 +281,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
     if constexpr (kStride3)
       store_triples(H + 3 * c, hx, hy, hz);
     else
-      store_rows(H + stride * c, stride, hx, hy, hz);
+      store_strided(H + stride * c, stride, hx, hy, hz);
     const __m512d Fx = vsub(fx, vmul(fn, nx)), Fy = vsub(fy, vmul(fn, ny)), Fz = vsub(fz, vmul(fn, nz));
     store_triples(F + 3 * c, Fx, Fy, Fz);
     const __m512d cx = vsub(vmul(ny, Fz), vmul(nz, Fy)), cy = vsub(vmul(nz, Fx), vmul(nx, Fz)),
@@ -309,7 +306,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
       if constexpr (kRoll == 2) {
         const __mmask8 epsd = _mm512_cmp_pd_mask(row_value<kUniform>(T, lrow, 7), zero, _CMP_NEQ_UQ);
         __m512d mx, my, mz;
-        load_rows(H + stride * c + 3, stride, mx, my, mz);
+        load_strided(H + stride * c + 3, stride, mx, my, mz);
         const __m512d len0r = dot(mx, my, mz, mx, my, mz);
         const __m512d mn = dot(nx, ny, nz, mx, my, mz);
         const __m512d qx = vsub(mx, vmul(nx, mn)), qy = vsub(my, vmul(ny, mn)), qz = vsub(mz, vmul(nz, mn));
@@ -338,7 +335,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
                       ey = vadd(my, _mm512_maskz_mov_pd(~full, vmul(ncr, wy))),
                       ez = vadd(mz, _mm512_maskz_mov_pd(~full, vmul(ncr, wz)));
         const __mmask8 on_epsd = in & epsd;
-        store_rows(H + stride * c + 3, stride, _mm512_maskz_mov_pd(on_epsd, mx), _mm512_maskz_mov_pd(on_epsd, my),
+        store_strided(H + stride * c + 3, stride, _mm512_maskz_mov_pd(on_epsd, mx), _mm512_maskz_mov_pd(on_epsd, my),
                    _mm512_maskz_mov_pd(on_epsd, mz));
         rx = _mm512_mask_blend_pd(epsd, rx, ex);
         ry = _mm512_mask_blend_pd(epsd, ry, ey);
