@@ -228,6 +228,8 @@ TEST(Gyratory, SmallSpecimenCompactsAndWritesItsFiles) {
   const std::string summary = slurp(dir / "summary.json");
   EXPECT_NE(summary.find("\"volumetric_method\": \"coarse_estimate\""), std::string::npos);
   EXPECT_NE(summary.find("\"N_des\""), std::string::npos);
+  EXPECT_NE(summary.find("\"density_scaling\": 1.0"), std::string::npos);
+  EXPECT_NE(summary.find("\"inertial_number\""), std::string::npos);
   const auto layers = read_csv(dir / "layers.csv");
   ASSERT_EQ(layers.size(), 1u + 3u * 8u);
   double mean_settled = 0.0, mean_g0 = 0.0;
@@ -282,6 +284,30 @@ TEST(Gyratory, SmallSpecimenCompactsAndWritesItsFiles) {
     EXPECT_EQ(slurp(dir / f), slurp(two / f)) << f;
   fs::remove_all(dir);
   fs::remove_all(two);
+}
+
+TEST(Gyratory, DensityScalingKeepsTheSpecimenAndSlowsItsOwnPhases) {
+  // The same specimen, its inertia scaled x16: the same spheres and mass, four times the inertial number, and the
+  // phases timed by the particles' own motion (settling, taking up the load) four times longer; the gyration keeps
+  // the machine's frequency.
+  const std::string text = kScene;
+  const io::Scene a = io::load_scene("small.toml", {}, &text);
+  const io::Scene b = io::load_scene("small.toml", {"simulation.density_scaling=16"}, &text);
+  ASSERT_TRUE(a.gyratory && b.gyratory);
+  const GyratoryCompactor &ga = *a.gyratory, &gb = *b.gyratory;
+  ASSERT_EQ(a.world.particles.size(), b.world.particles.size());
+  EXPECT_NEAR(gb.specimen_mass / ga.specimen_mass, 1.0, 1e-12);
+  for (std::size_t p = 0; p < a.world.particles.size(); ++p) ASSERT_EQ(a.world.particles.x[p], b.world.particles.x[p]);
+  EXPECT_NEAR(gb.inertial_number(b.world) / ga.inertial_number(a.world), 4.0, 1e-12);
+  EXPECT_GT(ga.inertial_number(a.world), 1e-5);
+  EXPECT_LT(ga.inertial_number(a.world), 1e-2);
+  EXPECT_DOUBLE_EQ(gb.settings.settle_max, 4.0 * ga.settings.settle_max);
+  EXPECT_DOUBLE_EQ(gb.settings.settle_min, 4.0 * ga.settings.settle_min);
+  EXPECT_DOUBLE_EQ(gb.settings.pressure_ramp, 4.0 * ga.settings.pressure_ramp);
+  EXPECT_DOUBLE_EQ(gb.settings.load_max, 4.0 * ga.settings.load_max);
+  EXPECT_DOUBLE_EQ(gb.settings.frequency(), ga.settings.frequency());
+  EXPECT_NEAR(b.dt / a.dt, 4.0, 1e-12);
+  EXPECT_NE(io::describe(b).find("inertial number"), std::string::npos);
 }
 
 TEST(Gyratory, PlatesFollowTheMouldUnlessFixed) {

@@ -948,6 +948,7 @@ TEST_F(SceneTest, OutOfRangeValues) {
 duration = -1.0
 dt_safety = 1.5
 local_damping = 1.0
+density_scaling = 0.5
 
 [[material]]
 name = "stone"
@@ -986,6 +987,7 @@ position = [0.0, 0.0, 0.0]
   at("duration = -1.0", "simulation.duration", "a number > 0, got -1");
   at("dt_safety = 1.5", "simulation.dt_safety", "a number in (0, 1], got 1.5");
   at("local_damping = 1.0", "simulation.local_damping", "a number in [0, 1), got 1");
+  at("density_scaling = 0.5", "simulation.density_scaling", "a number in [1, 1000000], got 0.5");
   at("density = -2650.0", "material[0].density", "a number > 0, got -2650");
   at("youngs_modulus = 0.0", "material[0].youngs_modulus", "a number > 0, got 0");
   at("poisson_ratio = 0.5", "material[0].poisson_ratio", "a number in (-1, 0.5), got 0.5");

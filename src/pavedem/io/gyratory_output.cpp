@@ -194,6 +194,11 @@ nlohmann::json GyratoryRecorder::summary(const World& w, const GyratoryCompactor
   j["settled_by"] = g.state.settled_by_criterion ? "kinetic energy below settle_ke" : "settle_max";
   j["gyration_frequency_sim_hz"] = s.frequency();
   j["speed_up"] = s.speed_up;
+  j["density_scaling"] = w.settings.density_scaling;
+  j["inertial_number"] = g.inertial_number(w);
+  j["inertial_number_note"] =
+      "I = 2 pi f theta d sqrt(rho density_scaling / p): f gyrations per simulated s, theta the angle (rad), d the "
+      "volume-weighted mean diameter, rho the particles' density, p the pressure; quasi-static below about 1e-3";
   if (done > 0 && f_.wall_at_first >= 0.0)
     j["wall_seconds_per_gyration"] = (wall_seconds - f_.wall_at_first) / done;
   j["mix"] = {{"mass_kg", g.mix.mass},

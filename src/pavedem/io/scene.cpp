@@ -373,7 +373,7 @@ void read_fill(Section& s, std::size_t index, World& world, std::uint64_t seed, 
   const double rmin = dist->kind == Kind::Constant  ? dist->value
                       : dist->kind == Kind::Uniform ? dist->min
                                                     : *std::min_element(dist->values.begin(), dist->values.end());
-  const double density = world.materials[mat].density;
+  const double density = world.materials[mat].density * world.settings.density_scaling;  // inertial
   for (double r : {rmin, dist->largest()})
     if (const std::string p = sphere_problem(r, density); !p.empty()) {
       s.error("radius", p);
@@ -400,7 +400,7 @@ void read_fill(Section& s, std::size_t index, World& world, std::uint64_t seed, 
                                  pos.size(), radii.size(), 100.0 * vol / region.volume()));
     return;
   }
-  for (std::size_t k = 0; k < pos.size(); ++k) world.particles.add_sphere(pos[k], radii[k], density, mat, vel);
+  for (std::size_t k = 0; k < pos.size(); ++k) world.add_sphere(pos[k], radii[k], mat, vel);
 }
 
 void read_sphere_file(Section& s, World& world, const fs::path& base) {
@@ -418,7 +418,7 @@ void read_sphere_file(Section& s, World& world, const fs::path& base) {
     s.error("path", fmt::format("cannot open \"{}\"{}", full.string(), in ? " (a folder)" : ""));
     return;
   }
-  const double density = world.materials[mat].density;
+  const double density = world.materials[mat].density * world.settings.density_scaling;  // inertial
   std::string line;
   std::int64_t lineno = 0, bad = 0;
   std::istringstream ls;
@@ -447,8 +447,7 @@ void read_sphere_file(Section& s, World& world, const fs::path& base) {
       if (++bad <= 10) s.diagnostics().error(0, "", fmt::format("{}:{}: {}", full.string(), lineno, problem));
       continue;
     }
-    world.particles.add_sphere(Vec3(vals[0], vals[1], vals[2]), vals.size() == 4 ? vals[3] : *radius, density, mat,
-                               vel);
+    world.add_sphere(Vec3(vals[0], vals[1], vals[2]), vals.size() == 4 ? vals[3] : *radius, mat, vel);
   }
   if (bad > 10) s.diagnostics().error(0, "", fmt::format("{}: {} bad lines in all", full.string(), bad));
 }
@@ -785,6 +784,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     world.settings.local_damping = s.number("local_damping", 0.0, {0.0, 1.0, false, true});
     world.settings.viscous_damping = s.number("viscous_damping", 0.0, Range::non_negative());
     world.settings.skin = s.number("skin", 0.0, Range::positive());
+    world.settings.density_scaling = s.number("density_scaling", 1.0, Range::closed(1.0, 1e6));
     scene.max_overlap = s.number("max_overlap", 0.5, Range::left_open(0.0, 2.0));
     auto nb = s.choice("neighbor", {"cells", "brute"});
     world.settings.neighbor = nb && *nb == "brute" ? NeighborMethod::Brute : NeighborMethod::Cells;
@@ -887,10 +887,11 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     const Vec3 w = s.vec3("angular_velocity").value_or(Vec3::Zero());
     s.finish();
     if (mat >= 0 && pos && std::isfinite(r)) {
-      if (const std::string p = sphere_problem(r, world.materials[mat].density); !p.empty())
+      if (const std::string p = sphere_problem(r, world.materials[mat].density * world.settings.density_scaling);
+          !p.empty())
         s.error("radius", p);
       else
-        world.particles.add_sphere(*pos, r, world.materials[mat].density, mat, v, w);
+        world.add_sphere(*pos, r, mat, v, w);
     }
     made(before, s);
   }
@@ -1060,6 +1061,14 @@ std::string describe(const Scene& s) {
                        "= {:g} gyrations per simulated s; {:g} kPa by the {} plate; {} gyrations\n",
                        2e3 * c.radius, g.loose_height * 1e3, c.lifts, c.angle * 180.0 / kPi, c.rpm, c.speed_up,
                        c.frequency(), c.pressure / 1e3, c.ram_top ? "top" : "bottom", c.gyrations);
+    {
+      const double I = g.inertial_number(w);
+      out += fmt::format("  inertia     inertial number {:.2g} (speed-up x{:g}, density scaling x{:g}){}\n", I, c.speed_up,
+                         w.settings.density_scaling,
+                         I > 1e-3 ? ": above 1e-3, not quasi-static; inertia shapes the result (lower speed_up or "
+                                    "simulation.density_scaling)"
+                                  : ", below 1e-3: quasi-static");
+    }
     if (!g.tracked_ids.empty())
       out += fmt::format("  tracked     {} particles near each sensor (tracked.csv)\n", c.track_near);
   }
@@ -1076,8 +1085,11 @@ std::string describe(const Scene& s) {
                                                                                  : "all particles as corrections",
                        f.shepard_power, f.cutoff > 0.0 ? fmt::format(", cut-off {:g} m", f.cutoff) : std::string());
   }
-  out += fmt::format("  time step   {:.6g} s ({}; critical {:.6g} s)\n", s.dt,
-                     s.dt_auto ? fmt::format("auto, {} x critical", s.dt_safety) : "fixed", s.dt_critical);
+  out += fmt::format("  time step   {:.6g} s ({}; critical {:.6g} s{})\n", s.dt,
+                     s.dt_auto ? fmt::format("auto, {} x critical", s.dt_safety) : "fixed", s.dt_critical,
+                     w.settings.density_scaling != 1.0
+                         ? fmt::format(", with the inertia scaled x{:g} (simulation.density_scaling)", w.settings.density_scaling)
+                         : "");
   out += fmt::format("  duration    {:.6g} s = {} steps{}\n", s.duration, s.steps(),
                      s.gyratory ? " at most (the run ends after the last gyration)" : "");
   out += fmt::format("  output      every {} s{}\n", s.output.every,

@@ -39,6 +39,14 @@ double wrap_near(double a, double ref) {
 }  // namespace
 
 void GyratoryCompactor::build(World& world, std::uint64_t seed) {
+  // Density scaling slows the particles' own motion by sqrt(scaling) (World::settings): the phases timed by that
+  // motion (falling to rest, taking up the load) last as much longer, so that they take the same steps as without
+  // it. The gyration keeps its frequency: it is the machine's.
+  const double slow = std::sqrt(world.settings.density_scaling);
+  settings.settle_min *= slow;
+  settings.settle_max *= slow;
+  settings.pressure_ramp *= slow;
+  settings.load_max *= slow;
   const GyratorySettings& s = settings;
   const double R = s.radius;
   Rng rng(seed * 0x9E3779B97F4A7C15ull + 0x6779726174ull);
@@ -76,7 +84,7 @@ void GyratoryCompactor::build(World& world, std::uint64_t seed) {
         throw InputError(fmt::format("sensor \"{}\" at [{:.4g}, {:.4g}, {:.4g}] m overlaps another sensor: place them "
                                      "farther apart", k.name, x.x(), x.y(), x.z()));
     sensor_ids.push_back(static_cast<std::int64_t>(P.size()));
-    P.add_sphere(x, r, world.materials[k.material].density, k.material);
+    world.add_sphere(x, r, k.material);
     group_of_id.push_back(sensor_group);
     ++group_count[sensor_group];
   }
@@ -116,14 +124,14 @@ void GyratoryCompactor::build(World& world, std::uint64_t seed) {
     }
     for (std::size_t k = 0; k < pos.size(); ++k) {
       const int mat = groups.size() > 0 && !spheres.group_coarse[group[k]] ? fines_material : aggregate_material;
-      P.add_sphere(pos[k], radii[k], world.materials[mat].density, mat);
+      world.add_sphere(pos[k], radii[k], mat);
       group_of_id.push_back(group[k]);
       ++group_count[group[k]];
     }
   }
 
   specimen_mass = 0.0;
-  for (std::size_t p = first; p < P.size(); ++p) specimen_mass += P.mass[p];
+  for (std::size_t p = first; p < P.size(); ++p) specimen_mass += world.true_mass(p);
 
   // The machine: bottom plate (plane, normal up), the mould (inner cylinder), the top plate (plane, normal down).
   const double area = kPi * R * R;
@@ -203,6 +211,22 @@ void GyratoryCompactor::build(World& world, std::uint64_t seed) {
   next_sample_.assign(sensors.size(), std::numeric_limits<double>::infinity());
 }
 
+double GyratoryCompactor::inertial_number(const World& w) const {
+  const Particles& P = w.particles;
+  double volume = 0.0, dv = 0.0, mass = 0.0;
+  for (std::size_t p = 0; p < P.size(); ++p) {
+    const auto id = static_cast<std::size_t>(P.id[p]);
+    if (id >= group_of_id.size() || group_of_id[id] < 0) continue;
+    const double r = P.radius[p], v = 4.0 / 3.0 * kPi * r * r * r;
+    volume += v;
+    dv += 2.0 * r * v;
+    mass += P.mass[p];
+  }
+  if (!(volume > 0.0)) return 0.0;
+  const double rate = 2.0 * kPi * settings.frequency() * settings.angle;
+  return rate * (dv / volume) * std::sqrt(mass / volume / settings.pressure);
+}
+
 double GyratoryCompactor::max_duration() const {
   return settings.settle_max + settings.pressure_ramp + settings.load_max + (settings.gyrations + 0.5) / settings.frequency();
 }
@@ -276,7 +300,7 @@ int GyratoryCompactor::after_step(World& world) {
       if (t >= settings.settle_min - 0.5 * dt) {
         const Energy e = world.energy();
         double m = 0.0;
-        for (double x : world.particles.mass) m += x;
+        for (std::size_t p = 0; p < world.particles.size(); ++p) m += world.true_mass(p);  // invariant to scaling
         rest = (e.kinetic + e.rotational) / m < settings.settle_ke;
       }
       if (rest || t >= settings.settle_max - 0.5 * dt) {

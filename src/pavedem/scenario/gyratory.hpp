@@ -62,6 +62,7 @@ struct GyratorySettings {
   /// Kind::Follow), as plates that fit inside the mould are; "fixed": they stay on the vertical through the pivot and
   /// the mould's wall sweeps past them (pavedem before 2026-12-18).
   bool plates_follow = true;
+  // The four times below are multiplied by sqrt(simulation.density_scaling) in build() (see there).
   double pressure_ramp = 0.05;      ///< s (simulated)
   double load_max = 0.5;            ///< s: gyrating starts once the ram holds 95 % of its force, or this long after the ramp
   double angle_ramp = 1.0;          ///< gyrations
@@ -138,6 +139,12 @@ class GyratoryCompactor {
   double ram_force(const World& w) const;  ///< the servo plate's reaction, N
   double ram_force_top(const World& w) const;  ///< the top plate's reaction (it loads the specimen first), N
   Volumetrics volumetrics(const World& w) const;
+  /// The gyration's inertial number I = gamma_dot d sqrt(rho / p) (GDR MiDi 2004): gamma_dot = 2 pi f theta, the
+  /// amplitude of the shear rate that a wobble of angle theta at f gyrations per simulated second imposes; d the
+  /// volume-weighted mean diameter of the spheres made here; rho their inertial density (density scaling included);
+  /// p the vertical pressure. Below about 1e-3 the specimen deforms quasi-statically and the speed-up factor and the
+  /// density scaling do not change its response; above, inertia does.
+  double inertial_number(const World& w) const;
   /// Packing fraction of `n` equal layers between the plates (exact sphere-slab volumes), with their mid heights
   /// above the bottom plate (m); with `height` > 0, of the layers up to that height above the bottom plate instead.
   std::vector<double> layer_packing(const World& w, int n, std::vector<double>& z_mid, double height = 0.0) const;

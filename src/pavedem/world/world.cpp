@@ -58,13 +58,16 @@ double World::critical_time_step() const {
   double dt = std::numeric_limits<double>::infinity();
   for (int a = 0; a < nm; ++a) {
     if (std::isinf(rmin[a])) continue;
+    // Laws that take the time step from the material (Rayleigh time) see its inertial density; mmin is inertial.
+    Material inertial = materials[a];
+    inertial.density *= settings.density_scaling;
     for (int b = 0; b < nm; ++b)
       if (!std::isinf(rmin[b]))
         if (const ContactLaw* law = interactions.get(a, b))
-          dt = std::min(dt, law->critical_time_step(materials[a], rmin[a], mmin[a]));
+          dt = std::min(dt, law->critical_time_step(inertial, rmin[a], mmin[a]));
     for (const Wall& w : walls)
       if (const ContactLaw* law = interactions.get(a, w.material))
-        dt = std::min(dt, law->critical_time_step(materials[a], rmin[a], mmin[a]));
+        dt = std::min(dt, law->critical_time_step(inertial, rmin[a], mmin[a]));
   }
   return dt;
 }
@@ -74,7 +77,7 @@ void World::prepare_laws() {
     if (!(materials[m].binder_content > 0.0)) continue;
     std::vector<double> radii, masses;
     for (std::size_t p = 0; p < particles.size(); ++p)
-      if (particles.material[p] == static_cast<int>(m)) radii.push_back(particles.radius[p]), masses.push_back(particles.mass[p]);
+      if (particles.material[p] == static_cast<int>(m)) radii.push_back(particles.radius[p]), masses.push_back(true_mass(p));
     materials[m].film_thickness =
         derive_binder_film(radii, masses, materials[m].binder_content, materials[m].binder_density);
   }
@@ -344,7 +347,7 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
   const Vec3* __restrict TI = pp_.torque_i.data();
   const Vec3* __restrict TJ = pp_.torque_j.data();
   const std::uint32_t* __restrict ADJ = adj_.data();
-  Vec3 f = P.mass[p] * settings.gravity;
+  Vec3 f = P.mass[p] * weight_g_;  // the weight: inertial mass / density_scaling x g
   Vec3 t = Vec3::Zero();
   for (std::uint32_t s = adj_start_[p]; s < adj_start_[p + 1]; ++s) {
     // Without branches (i or j is a coin toss for the predictor): the sign and the torque array are selected.
@@ -474,6 +477,7 @@ void World::balance_threads() {
 void World::compute_forces(bool kick) {
   Particles& P = particles;
   const std::size_t n = P.size();
+  weight_g_ = settings.gravity / settings.density_scaling;  // exactly settings.gravity without scaling
   const PairBatch batch{P.x.data(),         P.v.data(),          P.omega.data(),    P.radius.data(),
                         P.mass.data(),      pp_.i.data(),        pp_.j.data(),      pp_.history.data(),
                         pp_.stride,         pp_.force.data(),    pp_.torque_i.data(), pp_.torque_j.data(),
@@ -617,7 +621,7 @@ Energy World::energy() const {
   for (std::size_t p = 0; p < P.size(); ++p) {
     e.kinetic += 0.5 * P.mass[p] * P.v[p].squaredNorm();
     e.rotational += 0.5 * P.inertia[p].dot(P.omega[p].cwiseProduct(P.omega[p]));
-    e.potential -= P.mass[p] * settings.gravity.dot(P.x[p]);
+    e.potential -= true_mass(p) * settings.gravity.dot(P.x[p]);
   }
   for (double v : pp_.energy) e.elastic += v;
   for (double v : pw_.energy) e.elastic += v;

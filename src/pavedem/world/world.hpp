@@ -35,6 +35,13 @@ struct WorldSettings {
   /// close in space are close in memory; 0 = never. Only for more than `sort_min_particles` particles.
   int sort_every = 20;
   std::size_t sort_min_particles = 2048;
+  /// Density scaling (mass scaling) for quasi-static runs, >= 1: every particle's inertia (mass and moments of
+  /// inertia) is this many times its material's; its weight is not. Forces are unchanged and accelerations fall by
+  /// this factor, so the motion is sqrt(density_scaling) times slower in simulated time and the critical time step
+  /// sqrt(density_scaling) times longer: the same number of steps for the same dynamics, but a slowly driven load
+  /// (a gyration at a set frequency) takes sqrt(density_scaling) times fewer steps. Faithful only while inertia does
+  /// not matter (a small inertial number, GyratoryCompactor::inertial_number). Set before particles are added.
+  double density_scaling = 1.0;
 };
 
 struct Energy {
@@ -54,6 +61,14 @@ class World {
 
   /// Index of a material by name, or -1.
   int material_index(const std::string& name) const;
+  /// Adds a solid sphere of material `mat`, its inertia scaled by settings.density_scaling; returns its index.
+  std::size_t add_sphere(const Vec3& pos, double r, int mat, const Vec3& vel = Vec3::Zero(),
+                         const Vec3& w = Vec3::Zero()) {
+    return particles.add_sphere(pos, r, materials[static_cast<std::size_t>(mat)].density * settings.density_scaling,
+                                mat, vel, w);
+  }
+  /// Particle p's mass as weighed (kg): its inertial mass particles.mass[p] without the density scaling.
+  double true_mass(std::size_t p) const { return particles.mass[p] / settings.density_scaling; }
   /// The pairs of materials that can meet (particle-particle and particle-wall) but have no interaction, as text;
   /// empty when every pair is covered.
   std::vector<std::string> missing_interactions() const;
@@ -127,6 +142,7 @@ class World {
   void spatial_sort();
 
   double time_ = 0.0, dt_ = 0.0, skin_ = 0.0;
+  Vec3 weight_g_ = Vec3::Zero();  // gravity per unit of inertial mass: settings.gravity / density_scaling
   std::uint64_t steps_ = 0, rebuilds_ = 0, sorts_ = 0;
   std::uint64_t last_rebuild_step_ = 0;  // steps_ at the last rebuild
   double mean_diameter_ = 0.0;           // bounds of the automatic skin

@@ -6,7 +6,8 @@
 namespace pavedem {
 
 namespace {
-constexpr std::uint32_t kStateTag = 0x57524c32;  // "WRL2": version 2 adds the automatic skin's state
+constexpr std::uint32_t kStateTag = 0x57524c33;  // "WRL3": version 3 adds the density scaling
+constexpr std::uint32_t kStateTag2 = 0x57524c32;  // "WRL2" (the automatic skin's state): read as unscaled
 
 void save_contacts(BinaryWriter& out, const ContactSet& c) {
   out.put<std::int32_t>(c.stride);
@@ -44,6 +45,7 @@ void restore_contacts(BinaryReader& in, ContactSet& c, std::size_t n_first, std:
 
 void World::save_state(BinaryWriter& out) const {
   out.put(kStateTag);
+  out.put(settings.density_scaling);  // the particles' masses below are inertial ones
   out.put(time_);
   out.put(dt_);
   out.put(skin_);
@@ -98,7 +100,14 @@ void World::save_state(BinaryWriter& out) const {
 }
 
 void World::restore_state(BinaryReader& in) {
-  if (in.get<std::uint32_t>() != kStateTag) throw InputError("the checkpoint holds no world state of this version (written by another pavedem?)");
+  const auto tag = in.get<std::uint32_t>();
+  if (tag != kStateTag && tag != kStateTag2)
+    throw InputError("the checkpoint holds no world state of this version (written by another pavedem?)");
+  const double scaling = tag == kStateTag ? in.get<double>() : 1.0;
+  if (scaling != settings.density_scaling)
+    throw InputError(fmt::format("the checkpoint was written with simulation.density_scaling = {:g}, the scene has {:g}: "
+                                 "the particles' inertia would not match their weight",
+                                 scaling, settings.density_scaling));
   in.get(time_);
   in.get(dt_);
   in.get(skin_);

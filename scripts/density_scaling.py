@@ -1,0 +1,141 @@
+#!/usr/bin/python3
+"""Density scaling against the unscaled gyratory run (docs/validation.md, "Density scaling"; run by
+scripts/validate_density_scaling.sh).
+
+Usage: /usr/bin/python3 scripts/density_scaling.py RUN_DIR
+  RUN_DIR  folders <variant>_s<seed> of the built-in default, 20 gyrations each: S1, S4, S16, S64 (density scaling
+           1, 4, 16, 64 at the default's speed-up 8) and U32 (no scaling, speed-up 32).
+Per run: %Gmm at gyrations 0, 1 and 20, the slope of %Gmm per decade of N (N = 1-20), the packing gained in gyration
+1 by the bottom and the top half, the sensors' stabilised relative rotation (cycles 11-20), the inertial number, the
+steps per gyration and the wall time. Per variant: the mean and sd over the specimens (seeds), and the mean and sd of
+the paired difference from the unscaled run of the same specimen. Prints the table quoted in docs/validation.md and
+writes docs/data/density_scaling.csv and docs/img/density_scaling.png.
+"""
+import glob
+import json
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from ensemble_gyratory import CYCLES, halves_gain, slope, stabilised  # noqa: E402
+from plot_gyratory import DATA, IMG, curve, plt  # noqa: E402
+
+VARIANTS = ["S1", "S4", "S16", "S64", "U32"]
+LABEL = {"S1": "no scaling (speed-up 8)", "S4": "density scaling 4", "S16": "density scaling 16",
+         "S64": "density scaling 64", "U32": "no scaling, speed-up 32"}
+METRICS = [("gmm0", "%Gmm N=0"), ("gmm1", "%Gmm N=1"), ("gmm20", "%Gmm N=20"), ("slope", "slope/decade"),
+           ("gain_bottom", "gain bottom g1"), ("gain_top", "gain top g1"), ("upper", "upper deg"),
+           ("lower", "lower deg")]
+
+
+def measure(run):
+    n, _, gmm = curve(run)
+    if n.max() < CYCLES:
+        return None
+    at = {int(k): v for k, v in zip(n, gmm)}
+    with open(os.path.join(run, "summary.json")) as f:
+        j = json.load(f)
+    g = j["gyratory"]
+    st = stabilised(run)
+    gain = halves_gain(run)
+    return {"gmm0": at[0], "gmm1": at[1], "gmm20": at[CYCLES], "slope": slope(run),
+            "gain_bottom": gain[0] if gain else np.nan, "gain_top": gain[1] if gain else np.nan,
+            "upper": st.get("upper", np.nan), "lower": st.get("lower", np.nan),
+            "inertial": g.get("inertial_number", np.nan), "dt": j["dt"],
+            "steps_per_gyration": 1.0 / (g["gyration_frequency_sim_hz"] * j["dt"]),
+            "wall_per_gyration": g.get("wall_seconds_per_gyration", np.nan), "curve": (n, gmm)}
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__)
+        sys.exit(2)
+    base = sys.argv[1]
+    runs = {}  # (variant, seed) -> measures
+    for d in sorted(glob.glob(os.path.join(base, "*_s*"))):
+        if not os.path.isdir(d) or not os.path.exists(os.path.join(d, "summary.json")):
+            continue
+        v, seed = os.path.basename(d).rsplit("_s", 1)
+        m = measure(d)
+        if v in VARIANTS and m:
+            runs[(v, int(seed))] = m
+    # Runs written before summary.json had the inertial number: I grows as sqrt(scaling) x speed-up.
+    factor = {"S1": 1.0, "S4": 2.0, "S16": 4.0, "S64": 8.0, "U32": 4.0}
+    for (v, s), m in runs.items():
+        if np.isnan(m["inertial"]):
+            known = [(w, runs[(w, s)]["inertial"]) for w in VARIANTS if (w, s) in runs and
+                     not np.isnan(runs[(w, s)]["inertial"])]
+            if known:
+                m["inertial"] = known[0][1] / factor[known[0][0]] * factor[v]
+    seeds = sorted({s for v, s in runs if v == "S1"})
+    print(f"specimens (seeds): {seeds}")
+    print("variant: mean +- sd over specimens; [paired difference from S1: mean +- sd]")
+    rows = []
+    for v in VARIANTS:
+        have = [s for s in seeds if (v, s) in runs]
+        if not have:
+            continue
+        r = [runs[(v, s)] for s in have]
+        line = f"{v:4s} ({len(have)}) I {np.nanmean([x['inertial'] for x in r]):.2g}, " \
+               f"{np.mean([x['steps_per_gyration'] for x in r]):.0f} steps/gyration, " \
+               f"{np.nanmean([x['wall_per_gyration'] for x in r]):.1f} s/gyration (1 thread)"
+        print(line)
+        for key, name in METRICS:
+            vals = np.array([x[key] for x in r])
+            diff = np.array([runs[(v, s)][key] - runs[("S1", s)][key] for s in have])
+            sd = np.nanstd(vals, ddof=1) if len(vals) > 1 else 0.0
+            dsd = np.nanstd(diff, ddof=1) if len(diff) > 1 else 0.0
+            print(f"     {name:15s} {np.nanmean(vals):8.3f} +- {sd:6.3f}   [{np.nanmean(diff):+7.3f} +- {dsd:6.3f}]")
+        for s in have:
+            x = runs[(v, s)]
+            rows.append([v, s, x["inertial"], x["steps_per_gyration"], x["wall_per_gyration"]] +
+                        [x[k] for k, _ in METRICS])
+    with open(os.path.join(DATA, "density_scaling.csv"), "w") as f:
+        f.write("variant,seed,inertial_number,steps_per_gyration,wall_seconds_per_gyration," +
+                ",".join(k for k, _ in METRICS) + "\n")
+        for r in rows:
+            f.write(",".join(str(r[0]) if i == 0 else f"{r[i]:.6g}" for i in range(len(r))) + "\n")
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    ax = axes[0]
+    for k, v in enumerate(VARIANTS):
+        have = [s for s in seeds if (v, s) in runs]
+        if not have:
+            continue
+        g = np.array([runs[(v, s)]["curve"][1][:CYCLES + 1] for s in have])
+        n = np.arange(1, CYCLES + 1)
+        mean = g.mean(axis=0)[1:]
+        ax.plot(n, mean, "-o", ms=2.5, color=f"C{k}",
+                label=f"{LABEL[v]} (I = {np.nanmean([runs[(v, s)]['inertial'] for s in have]):.1e})")
+        if len(have) > 1:
+            sd = g.std(axis=0, ddof=1)[1:]
+            ax.fill_between(n, mean - sd, mean + sd, color=f"C{k}", alpha=0.12)
+    ax.set_xscale("log")
+    ax.set_xlabel("gyration N")
+    ax.set_ylabel("%Gmm (mean +- sd of the specimens)")
+    ax.set_title("Compaction curve")
+    ax.legend(fontsize=7)
+    ax = axes[1]
+    for k, v in enumerate(VARIANTS):
+        have = [s for s in seeds if (v, s) in runs]
+        if not have:
+            continue
+        I = np.nanmean([runs[(v, s)]["inertial"] for s in have])
+        d = [runs[(v, s)]["gmm20"] - runs[("S1", s)]["gmm20"] for s in have]
+        ax.errorbar([I * (1.06 if v == "U32" else 1.0)], [np.mean(d)], yerr=[np.std(d, ddof=1) if len(d) > 1 else 0.0], fmt="o", color=f"C{k}",
+                    capsize=3, label=LABEL[v])
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_xlabel("inertial number I")
+    ax.set_ylabel("%Gmm at N = 20, minus no scaling's")
+    ax.set_title("Paired by specimen (mean +- sd)")
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(IMG, "density_scaling.png"), dpi=110)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Density scaling against the unscaled run (docs/validation.md, "Density scaling"): the built-in default, 20
+# gyrations, for each specimen seed (default 2025 1 2 3 4) at simulation.density_scaling = 1, 4, 16 and 64, and at
+# scaling 1 with the gyration speed-up raised from 8 to 32 (the same inertial number as scaling 16 at speed-up 8,
+# for the same number of steps per gyration), two runs at a time on one thread each, into runs/validate_scaling/.
+# A run whose summary.json is already there is not redone. Then scripts/density_scaling.py compares them.
+# About 40 minutes on 2 cores (the unscaled runs are most of it).
+#   bash scripts/validate_density_scaling.sh [SEED ...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=runs/validate_scaling
+mkdir -p "$out"
+seeds=("$@")
+((${#seeds[@]})) || seeds=(2025 1 2 3 4)
+jobs=()
+for s in "${seeds[@]}"; do
+  for v in S1 S4 S16 S64 U32; do
+    case $v in
+      S*) set_=(--set "simulation.density_scaling=${v#S}") ;;
+      U*) set_=(--set "gyratory.speed_up=${v#U}") ;;
+    esac
+    d=$out/${v}_s$s
+    [ -f "$d/summary.json" ] && continue
+    jobs+=("$d|${set_[*]}|$s")
+  done
+done
+run() {  # dir|sets|seed
+  IFS='|' read -r d sets s <<<"$1"
+  # shellcheck disable=SC2086
+  ./build/pavedem run --out "$d" $sets --set simulation.seed="$s" --set gyratory.gyrations=20 --threads 1 \
+    >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
+}
+for ((k = 0; k < ${#jobs[@]}; k += 2)); do
+  run "${jobs[k]}" &
+  if ((k + 1 < ${#jobs[@]})); then run "${jobs[k + 1]}" & fi
+  wait
+done
+/usr/bin/python3 scripts/density_scaling.py "$out"
