@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_gyratory import DATA, IMG, curve, half_means, log_fit, plt, relative_rotation, rows  # noqa: E402
+from plot_gyratory import DATA, IMG, curve, half_means, log_fit, packing_by_gyration, plt, relative_rotation  # noqa: E402
 
 CYCLES = 20
 DEFAULT_DEPTH = {"upper": 1 / 3, "lower": 2 / 3}
@@ -40,9 +40,7 @@ def depth_of(name):
 
 def halves_gain(run):
     """Packing gained in gyration 1 by the bottom and the top half (outer layers excluded), as plot_gyratory."""
-    by_g = {}
-    for r in rows(os.path.join(run, "layers.csv")):
-        by_g.setdefault(int(r["gyration"]), []).append(float(r["packing_fraction"]))
+    by_g = packing_by_gyration(run)
     if 0 not in by_g or 1 not in by_g:
         return None
     (b0, t0), (b1, t1) = half_means(by_g[0]), half_means(by_g[1])

@@ -33,6 +33,14 @@ def rows(path):
         return list(csv.DictReader(f))
 
 
+def packing_by_gyration(run):
+    """gyration -> the packing fraction of each layer of layers.csv, bottom to top."""
+    by_g = {}
+    for r in rows(os.path.join(run, "layers.csv")):
+        by_g.setdefault(int(r["gyration"]), []).append(float(r["packing_fraction"]))
+    return by_g
+
+
 def curve(run):
     g = rows(os.path.join(run, "gyrations.csv"))
     n = np.array([int(r["gyration"]) for r in g])

@@ -18,7 +18,7 @@ fi
 /usr/bin/python3 - "$OUT" "${CSV:-}" <<'PY'
 import json, os, sys
 sys.path.insert(0, "scripts")
-from plot_gyratory import half_means, rows
+from plot_gyratory import half_means, packing_by_gyration
 out, csv = sys.argv[1], sys.argv[2]
 lines = ["gradation,coarse_packing_percent,table2_coarse_percent,air_voids_percent,lower_gain_0_20,upper_gain_0_20,"
          "lower_gain_20_last,upper_gain_20_last"]
@@ -30,9 +30,7 @@ for g in table2:
         print(f"{g:10} (no run)")
         continue
     s = json.load(open(f"{run}/summary.json"))["gyratory"]
-    by_g = {}
-    for r in rows(f"{run}/layers.csv"):
-        by_g.setdefault(int(r["gyration"]), []).append(float(r["packing_fraction"]))
+    by_g = packing_by_gyration(run)
     gains, g4 = "", [float("nan")] * 4
     last = max(by_g)
     if 0 in by_g and 20 in by_g and last > 20:

@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from plot_gyratory import DATA, IMG, curve, half_means, log_fit, plt, rows
+from plot_gyratory import DATA, IMG, curve, half_means, log_fit, packing_by_gyration, plt
 
 run, name = sys.argv[1], sys.argv[2]
 n, h, gmm = curve(run)
@@ -24,9 +24,7 @@ print(f"{name}: {n[-1]} gyrations, height {h[0]:.2f} -> {h[-1]:.2f} mm, estimate
       f"%Gmm = {a:.3f} + {b:.3f} log10 N (R^2 {r2:.3f}); coarse packing {s['coarse_packing_percent_final']:.2f} %, "
       f"air voids {s['air_voids_percent_final']:.2f} % ({s['volumetric_method']}); "
       f"{s['wall_seconds_per_gyration']:.1f} s per gyration")
-by_g = {}
-for r in rows(os.path.join(run, "layers.csv")):
-    by_g.setdefault(int(r["gyration"]), []).append(float(r["packing_fraction"]))
+by_g = packing_by_gyration(run)
 out = os.path.join(DATA, f"seed004_{name}_full.csv")
 gs, lo, up = [], [], []
 with open(out, "w") as f:

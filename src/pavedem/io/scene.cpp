@@ -373,7 +373,7 @@ void read_fill(Section& s, std::size_t index, World& world, std::uint64_t seed, 
   const double rmin = dist->kind == Kind::Constant  ? dist->value
                       : dist->kind == Kind::Uniform ? dist->min
                                                     : *std::min_element(dist->values.begin(), dist->values.end());
-  const double density = world.materials[mat].density * world.settings.density_scaling;  // inertial
+  const double density = world.inertial_density(mat);
   for (double r : {rmin, dist->largest()})
     if (const std::string p = sphere_problem(r, density); !p.empty()) {
       s.error("radius", p);
@@ -418,7 +418,7 @@ void read_sphere_file(Section& s, World& world, const fs::path& base) {
     s.error("path", fmt::format("cannot open \"{}\"{}", full.string(), in ? " (a folder)" : ""));
     return;
   }
-  const double density = world.materials[mat].density * world.settings.density_scaling;  // inertial
+  const double density = world.inertial_density(mat);
   std::string line;
   std::int64_t lineno = 0, bad = 0;
   std::istringstream ls;
@@ -887,8 +887,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     const Vec3 w = s.vec3("angular_velocity").value_or(Vec3::Zero());
     s.finish();
     if (mat >= 0 && pos && std::isfinite(r)) {
-      if (const std::string p = sphere_problem(r, world.materials[mat].density * world.settings.density_scaling);
-          !p.empty())
+      if (const std::string p = sphere_problem(r, world.inertial_density(mat)); !p.empty())
         s.error("radius", p);
       else
         world.add_sphere(*pos, r, mat, v, w);

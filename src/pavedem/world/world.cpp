@@ -60,7 +60,7 @@ double World::critical_time_step() const {
     if (std::isinf(rmin[a])) continue;
     // Laws that take the time step from the material (Rayleigh time) see its inertial density; mmin is inertial.
     Material inertial = materials[a];
-    inertial.density *= settings.density_scaling;
+    inertial.density = inertial_density(a);
     for (int b = 0; b < nm; ++b)
       if (!std::isinf(rmin[b]))
         if (const ContactLaw* law = interactions.get(a, b))

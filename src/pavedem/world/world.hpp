@@ -61,11 +61,14 @@ class World {
 
   /// Index of a material by name, or -1.
   int material_index(const std::string& name) const;
-  /// Adds a solid sphere of material `mat`, its inertia scaled by settings.density_scaling; returns its index.
+  /// The density that gives material `mat`'s particles their inertia: its density x settings.density_scaling.
+  double inertial_density(int mat) const {
+    return materials[static_cast<std::size_t>(mat)].density * settings.density_scaling;
+  }
+  /// Adds a solid sphere of material `mat` at its inertial density; returns its index.
   std::size_t add_sphere(const Vec3& pos, double r, int mat, const Vec3& vel = Vec3::Zero(),
                          const Vec3& w = Vec3::Zero()) {
-    return particles.add_sphere(pos, r, materials[static_cast<std::size_t>(mat)].density * settings.density_scaling,
-                                mat, vel, w);
+    return particles.add_sphere(pos, r, inertial_density(mat), mat, vel, w);
   }
   /// Particle p's mass as weighed (kg): its inertial mass particles.mass[p] without the density scaling.
   double true_mass(std::size_t p) const { return particles.mass[p] / settings.density_scaling; }
