@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+#include "pavedem/io/analyze.hpp"
 #include "pavedem/io/run.hpp"
 #include "pavedem/io/scene.hpp"
 
@@ -201,10 +203,10 @@ std::string slurp(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-fs::path run_small(const std::string& name, int threads) {
+fs::path run_small(const std::string& name, int threads, const std::vector<std::string>& overrides = {}) {
   const fs::path dir = fs::temp_directory_path() / ("pavedem_gyr_" + name + std::to_string(::getpid()));
   const std::string text = kScene;
-  io::Scene scene = io::load_scene("small.toml", {}, &text);
+  io::Scene scene = io::load_scene("small.toml", overrides, &text);
   io::RunOptions opt;
   opt.out_dir = dir.string();
   opt.threads = threads;
@@ -284,6 +286,34 @@ TEST(Gyratory, SmallSpecimenCompactsAndWritesItsFiles) {
     EXPECT_EQ(slurp(dir / f), slurp(two / f)) << f;
   fs::remove_all(dir);
   fs::remove_all(two);
+}
+
+TEST(Gyratory, CoarseEstimateAboveOneHundredWarns) {
+  // The small specimen with 60 % of its aggregate below the 4.75 mm cut-off: fines and binder are
+  // 0.6 / 0.4 + (0.05 / 0.95 / 0.4) (2.65 / 1.03) = 1.84 of the coarse volume, so the estimate reads 100 %Gmm at a
+  // coarse packing of 35 %, which the compacted stones exceed: the summary and the end-of-run analysis say so.
+  // The shipped small specimen (15 % fines) stays below 100 %Gmm and carries no warning.
+  const fs::path dir = run_small("fines", 1, {"mix.passing_percent=[100, 90, 80, 60, 20]", "gyratory.gyrations=1"});
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "summary.json"))["gyratory"];
+  const double limit = 100.0 / (1.0 + 0.6 / 0.4 + 0.05 / (0.95 * 0.4) * 2.65 / 1.03);
+  EXPECT_NEAR(j["coarse_estimate_limit_packing_percent"].get<double>(), limit, 1e-9);
+  EXPECT_GT(j["gmm_percent_final"].get<double>(), 100.0);
+  ASSERT_TRUE(j.contains("volumetric_warning"));
+  EXPECT_NE(j["volumetric_warning"].get<std::string>().find("stone-on-stone"), std::string::npos);
+  io::AnalyzeOptions a;
+  a.run_dir = dir.string();
+  a.plots = false;
+  const io::AnalyzeResult r = io::analyze(a);
+  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
+                          [](const std::string& w) { return w.find("negative \"air voids\"") != std::string::npos; }));
+  fs::remove_all(dir);
+
+  const fs::path plain = run_small("plain", 1, {"gyratory.gyrations=1"});
+  const nlohmann::json k = nlohmann::json::parse(slurp(plain / "summary.json"))["gyratory"];
+  EXPECT_LT(k["gmm_percent_final"].get<double>(), 100.0);
+  EXPECT_FALSE(k.contains("volumetric_warning"));
+  EXPECT_TRUE(k.contains("coarse_estimate_limit_packing_percent"));
+  fs::remove_all(plain);
 }
 
 TEST(Gyratory, DensityScalingKeepsTheSpecimenAndSlowsItsOwnPhases) {

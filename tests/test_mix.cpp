@@ -167,4 +167,25 @@ TEST(Mix, CoarseEstimateReproducesSeed004Table2) {
   }
 }
 
+TEST(Mix, CoarseEstimateLimitIsWhereTheEstimateReadsOneHundred) {
+  // Seed 004's ASTM upper limit (49 % passing 2.36 mm, 5.1 % binder): fines and binder are
+  // 0.49 / 0.51 + (0.051 / 0.949 / 0.51) (2.65 / 1.03) = 1.2319 of the coarse volume, so the estimate reads 100 %Gmm
+  // at a coarse packing of 1 / 2.2319 = 44.8 %: far below its Table 2 packing of 69 %, hence "air voids" of -54 %.
+  MixDesign m;
+  m.classes = {{2.36e-3, 25e-3, 0.51, false}, {0.0, 2.36e-3, 0.49, true}};
+  m.binder_fraction = 0.051;
+  m.gsb = 2.65;
+  m.gb = 1.03;
+  m.mass = 1.0;
+  m.fines = FinesMode::Omit;
+  const double by_hand = 1.0 / (1.0 + 0.49 / 0.51 + 0.051 / (0.949 * 0.51) * 2.65 / 1.03);
+  EXPECT_NEAR(coarse_estimate_limit(m), by_hand, 1e-12);
+  EXPECT_NEAR(volumetrics_coarse_estimate(m, coarse_estimate_limit(m)).gmm_percent, 100.0, 1e-9);
+  EXPECT_GT(volumetrics_coarse_estimate(m, 0.69).gmm_percent, 100.0);
+  // Without fines or binder the stones alone: 100 %Gmm only at a packing of 1.
+  m.classes = {{2.36e-3, 25e-3, 1.0, false}};
+  m.binder_fraction = 0.0;
+  EXPECT_DOUBLE_EQ(coarse_estimate_limit(m), 1.0);
+}
+
 }  // namespace

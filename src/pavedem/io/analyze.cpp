@@ -308,6 +308,8 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
                         {"densification_slope_percent_per_decade", number_or_null(v.slope_per_decade)},
                         {"gmm_percent_at_n1_on_the_line", number_or_null(v.slope_intercept)}};
     if (pts.empty()) res.warnings.push_back("gyrations.csv has no gyration rows yet");
+    if (run_summary.contains("gyratory") && run_summary["gyratory"].contains("volumetric_warning"))
+      res.warnings.push_back(run_summary["gyratory"]["volumetric_warning"].get<std::string>());
   }
 
   // Sensors: the model's and the lab's.

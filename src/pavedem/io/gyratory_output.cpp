@@ -190,6 +190,18 @@ nlohmann::json GyratoryRecorder::summary(const World& w, const GyratoryCompactor
   j["mould_diameter_mm"] = 2e3 * s.radius;
   if (!f_.height.empty())
     j["coarse_packing_percent_final"] = 100.0 * g.coarse_volume / (kPi * s.radius * s.radius * f_.height.back());
+  if (g.coarse_estimate && coarse_estimate_limit(g.mix) > 0.0) {
+    const double limit = coarse_estimate_limit(g.mix);
+    j["coarse_estimate_limit_packing_percent"] = 100.0 * limit;
+    const double top = f_.gmm.empty() ? 0.0 : *std::max_element(f_.gmm.begin(), f_.gmm.end());
+    if (top > 100.0)
+      j["volumetric_warning"] = fmt::format(
+          "the coarse estimate reads up to {:.2f} %Gmm (negative \"air voids\"): the coarse stones pack above {:.1f} %, "
+          "too densely to leave room for this mix's fines and binder ({:.0f} % of the coarse volume). As seed 004 reads its "
+          "Table 2, the fines would push the stones apart: the gradation has no stone-on-stone skeleton, and the "
+          "estimate is not an air-void content; simulate the fines for one (mix.fines = \"spheres\" or \"mastic\")",
+          top, 100.0 * limit, 100.0 * (1.0 / limit - 1.0));
+  }
   j["settled_at_s"] = g.state.t_loading;
   j["settled_by"] = g.state.settled_by_criterion ? "kinetic energy below settle_ke" : "settle_max";
   j["gyration_frequency_sim_hz"] = s.frequency();

@@ -1049,6 +1049,10 @@ std::string describe(const Scene& s) {
     out += fmt::format("  specimen    mix {:.4g} kg (simulated {:.4g} kg), Gmm {:.4g}, fines below {:g} mm {}, %Gmm by {}\n",
                        g.mix.mass, g.specimen_mass, g.mix.gmm, g.mix.cutoff * 1e3, fines,
                        g.coarse_estimate ? "the seed 004 coarse estimate" : "mass and height");
+    if (g.coarse_estimate)
+      out += fmt::format("  estimate    reads 100 %Gmm at a coarse packing of {:.1f} % (fines and binder {:.0f} % of the coarse "
+                         "volume); a denser skeleton has no room for them (seed 004: no stone-on-stone skeleton)\n",
+                         100.0 * coarse_estimate_limit(g.mix), 100.0 * (1.0 / coarse_estimate_limit(g.mix) - 1.0));
     std::string classes;
     for (std::size_t k = 0; k < g.groups.size(); ++k)
       classes += fmt::format("{}{}: {}", k ? ", " : "", g.groups[k], g.group_count[k]);

@@ -201,4 +201,10 @@ Volumetrics volumetrics_coarse_estimate(const MixDesign& mix, double coarse_pack
   return v;
 }
 
+double coarse_estimate_limit(const MixDesign& mix) {
+  const double mc = mix.coarse_mass();
+  if (mc <= 0.0) return 0.0;
+  return 1.0 / (1.0 + mix.fine_mass() / mc + mix.binder_mass() / mc * mix.gsb / mix.gb);
+}
+
 }  // namespace pavedem

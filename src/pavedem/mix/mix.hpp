@@ -102,5 +102,10 @@ Volumetrics volumetrics_mass_height(double mass, double gmm, double radius, doub
 /// specific gravity for all aggregate), binder = coarse x (m_binder / m_coarse) (Gsb / Gb); "air voids" = 100 -
 /// coarse - fine - binder (negative when the coarse skeleton is too dense to hold them); %Gmm = 100 - air voids.
 Volumetrics volumetrics_coarse_estimate(const MixDesign& mix, double coarse_packing);
+/// The coarse packing (0..1) at which the seed 004 estimate reads 100 %Gmm: 1 / (1 + m_fine / m_coarse +
+/// (m_binder / m_coarse) (Gsb / Gb)). A denser coarse skeleton leaves less void than the fines and binder need, and
+/// the estimate reads above 100 %Gmm: the mix is not carried stone on stone and its fines must be simulated.
+/// 1 for a mix without fines or binder; 0 without coarse aggregate.
+double coarse_estimate_limit(const MixDesign& mix);
 
 }  // namespace pavedem
