@@ -56,41 +56,61 @@ void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>
 
   lo_.resize(3 * n);
   hi_.resize(3 * n);
-  cell_start_.assign(ncell + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double e = r[i] + 0.5 * extra;
-    const Vec3 a = (x[i] - Vec3::Constant(e) - bmin) * inv_h;
-    const Vec3 b = (x[i] + Vec3::Constant(e) - bmin) * inv_h;
-    const std::int32_t dims[3] = {nx, ny, nz};
-    for (int k = 0; k < 3; ++k) {
-      lo_[3 * i + k] = clampi(static_cast<std::int32_t>(std::floor(a[k])), dims[k]);
-      hi_[3 * i + k] = clampi(static_cast<std::int32_t>(std::floor(b[k])), dims[k]);
-    }
-    for (std::int32_t cz = lo_[3 * i + 2]; cz <= hi_[3 * i + 2]; ++cz)
-      for (std::int32_t cy = lo_[3 * i + 1]; cy <= hi_[3 * i + 1]; ++cy)
-        for (std::int32_t cx = lo_[3 * i]; cx <= hi_[3 * i]; ++cx)
-          ++cell_start_[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx + 1];
-  }
-  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
-  cell_items_.resize(cell_start_[ncell]);
+  cell_start_.resize(ncell + 1);
+  // Binning in parallel, in the serial order: each thread takes one contiguous block of particles, counts its
+  // entries per cell, and after a prefix sum over (cell, thread) writes them to its own slots of each cell, so a
+  // cell lists its particles in increasing index whatever the thread count.
+  // Then each particle i scans the cells of its own box for partners j > i. A pair is accepted only in the cell that
+  // holds the low corner of the intersection of the two boxes, so it is found exactly once. Static scheduling
+  // gives every thread a contiguous, ordered block of i; the blocks are concatenated in order.
+  const int nthreads = n > 256 ? omp_get_max_threads() : 1;
+  thread_out_.resize(nthreads);
+  for (auto& t : thread_out_) t.clear();
+  thread_count_.resize(static_cast<std::size_t>(nthreads) * ncell);
+#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
   {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t b = n * t / nt, e = n * (t + 1) / nt;
+    std::uint32_t* count = thread_count_.data() + t * ncell;
+    std::fill_n(count, ncell, 0u);
+    const std::int32_t dims[3] = {nx, ny, nz};
+    for (std::size_t i = b; i < e; ++i) {
+      const double ext = r[i] + 0.5 * extra;
+      const Vec3 a = (x[i] - Vec3::Constant(ext) - bmin) * inv_h;
+      const Vec3 c = (x[i] + Vec3::Constant(ext) - bmin) * inv_h;
+      for (int k = 0; k < 3; ++k) {
+        lo_[3 * i + k] = clampi(static_cast<std::int32_t>(std::floor(a[k])), dims[k]);
+        hi_[3 * i + k] = clampi(static_cast<std::int32_t>(std::floor(c[k])), dims[k]);
+      }
       for (std::int32_t cz = lo_[3 * i + 2]; cz <= hi_[3 * i + 2]; ++cz)
         for (std::int32_t cy = lo_[3 * i + 1]; cy <= hi_[3 * i + 1]; ++cy)
           for (std::int32_t cx = lo_[3 * i]; cx <= hi_[3 * i]; ++cx)
-            cell_items_[fill[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx]++] = static_cast<std::uint32_t>(i);
-  }
-
-  // Each particle i scans the cells of its own box for partners j > i. A pair is accepted only in the cell that
-  // holds the low corner of the intersection of the two boxes, so it is found exactly once. Static scheduling
-  // gives every thread a contiguous, ordered block of i; the blocks are concatenated in order.
-  const int nthreads = omp_get_max_threads();
-  thread_out_.resize(nthreads);
-  for (auto& t : thread_out_) t.clear();
-#pragma omp parallel num_threads(nthreads) if (n > 256)
-  {
-    std::vector<PairKey>& local = thread_out_[omp_get_thread_num()];
+            ++count[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx];
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      // Each (cell, thread) count becomes that thread's first slot in the cell.
+      std::uint32_t run = 0;
+      for (std::size_t c = 0; c < ncell; ++c) {
+        cell_start_[c] = run;
+        for (std::size_t u = 0; u < nt; ++u) {
+          const std::uint32_t v = thread_count_[u * ncell + c];
+          thread_count_[u * ncell + c] = run;
+          run += v;
+        }
+      }
+      cell_start_[ncell] = run;
+      cell_items_.resize(run);
+    }  // implied barrier
+    for (std::size_t i = b; i < e; ++i)
+      for (std::int32_t cz = lo_[3 * i + 2]; cz <= hi_[3 * i + 2]; ++cz)
+        for (std::int32_t cy = lo_[3 * i + 1]; cy <= hi_[3 * i + 1]; ++cy)
+          for (std::int32_t cx = lo_[3 * i]; cx <= hi_[3 * i]; ++cx)
+            cell_items_[count[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx]++] = static_cast<std::uint32_t>(i);
+#pragma omp barrier
+    std::vector<PairKey>& local = thread_out_[t];
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t first = local.size();
@@ -120,12 +140,24 @@ void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>
 
 void NeighborSearch::wall_pairs(const std::vector<Vec3>& x, const std::vector<double>& r,
                                 const std::vector<Wall>& walls, double extra, std::vector<PairKey>& out) {
+  // Each thread tests one contiguous block of particles; the blocks are concatenated in order.
   out.clear();
-  double overlap;
-  Vec3 normal;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    for (std::size_t w = 0; w < walls.size(); ++w)
-      if (walls[w].probe(x[i], r[i], extra, overlap, normal)) out.push_back(pair_key(i, w));
+  const std::size_t n = x.size();
+  const int nthreads = n > 256 ? omp_get_max_threads() : 1;
+  thread_out_.resize(nthreads);
+  for (auto& t : thread_out_) t.clear();
+#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    std::vector<PairKey>& local = thread_out_[t];
+    double overlap;
+    Vec3 normal;
+    for (std::size_t i = n * t / nt; i < n * (t + 1) / nt; ++i)
+      for (std::size_t w = 0; w < walls.size(); ++w)
+        if (walls[w].probe(x[i], r[i], extra, overlap, normal)) local.push_back(pair_key(i, w));
+  }
+  for (const auto& t : thread_out_) out.insert(out.end(), t.begin(), t.end());
 }
 
 }  // namespace pavedem

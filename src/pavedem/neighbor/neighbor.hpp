@@ -26,8 +26,8 @@ class NeighborSearch {
   void particle_pairs(NeighborMethod method, const std::vector<Vec3>& x, const std::vector<double>& r, double extra,
                       std::vector<PairKey>& out);
   /// All (particle, wall) pairs with a gap below `extra`, sorted.
-  static void wall_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, const std::vector<Wall>& walls,
-                         double extra, std::vector<PairKey>& out);
+  void wall_pairs(const std::vector<Vec3>& x, const std::vector<double>& r, const std::vector<Wall>& walls,
+                  double extra, std::vector<PairKey>& out);
 
   std::size_t cell_count() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
   double cell_size() const { return h_; }
@@ -41,6 +41,7 @@ class NeighborSearch {
   std::vector<std::uint32_t> cell_start_, cell_items_;
   std::vector<std::int32_t> lo_, hi_;  // per particle: low and high cell coordinates (3 each)
   std::vector<std::vector<PairKey>> thread_out_;
+  std::vector<std::uint32_t> thread_count_;  // per thread and cell: entries, then first slot (cells())
 };
 
 }  // namespace pavedem

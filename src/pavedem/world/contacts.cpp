@@ -1,6 +1,7 @@
 #include "pavedem/world/contacts.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -68,33 +69,60 @@ void ContactSet::adopt(const std::vector<PairKey>& keys) {
   std::swap(old_i_, i);
   std::swap(old_j_, j);
   std::swap(old_history_, history);
-  const std::size_t n = keys.size();
+  std::swap(old_active_, active);
+  const std::size_t n = keys.size(), no = old_i_.size();
+  const std::size_t hs = static_cast<std::size_t>(stride);
+  // Sized here (the capacities are kept from list to list, so this rarely allocates), filled below in parallel.
   i.resize(n);
   j.resize(n);
-  history.assign(n * stride, 0.0);
-  std::swap(old_active_, active);
-  active.assign(n, 0);
-  std::size_t o = 0;
-  const std::size_t no = old_i_.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    i[k] = key_first(keys[k]);
-    j[k] = key_second(keys[k]);
-    // Both lists are sorted by (i, j): advance the old one to this key.
-    while (o < no && pair_key(old_i_[o], old_j_[o]) < keys[k]) ++o;
-    if (o < no && old_i_[o] == i[k] && old_j_[o] == j[k]) {
-      // A surviving pair keeps its history and its state (0/1/2); its results are recomputed before use.
-      if (stride > 0) std::copy_n(&old_history_[o * stride], stride, &history[k * stride]);
-      active[k] = old_active_[o];
+  history.resize(n * hs);
+  active.resize(n);
+  law.resize(n);
+  force.resize(n);
+  torque_i.resize(n);
+  torque_j.resize(n);
+  normal_force.resize(n);
+  stiffness.resize(loads ? n : 0);
+  damping.resize(loads ? n : 0);
+  energy.resize(n);
+  // Each thread merges one block of the new keys with the old list, from the first old pair not below its first key
+  // (both lists are sorted by (i, j)): every entry is what the serial merge writes, whatever the split.
+  constexpr std::size_t kParallelContacts = 4096;
+#pragma omp parallel if (n > kParallelContacts)
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t b = n * t / nt, e = n * (t + 1) / nt;
+    std::size_t o = 0;
+    if (b < e) {
+      std::size_t lo = 0, hi = no;
+      while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (pair_key(old_i_[mid], old_j_[mid]) < keys[b]) lo = mid + 1;
+        else hi = mid;
+      }
+      o = lo;
+    }
+    for (std::size_t k = b; k < e; ++k) {
+      i[k] = key_first(keys[k]);
+      j[k] = key_second(keys[k]);
+      while (o < no && pair_key(old_i_[o], old_j_[o]) < keys[k]) ++o;
+      if (o < no && old_i_[o] == i[k] && old_j_[o] == j[k]) {
+        // A surviving pair keeps its history and its state (0/1/2); its results are recomputed before use.
+        if (hs > 0) std::copy_n(&old_history_[o * hs], hs, &history[k * hs]);
+        active[k] = old_active_[o];
+      } else {
+        if (hs > 0) std::fill_n(&history[k * hs], hs, 0.0);
+        active[k] = 0;
+      }
+      force[k].setZero();
+      torque_i[k].setZero();
+      torque_j[k].setZero();
+      normal_force[k] = 0.0;
+      if (loads) stiffness[k] = damping[k] = 0.0;
+      energy[k] = 0.0;
     }
   }
-  law.resize(n);
-  force.assign(n, Vec3::Zero());
-  torque_i.assign(n, Vec3::Zero());
-  torque_j.assign(n, Vec3::Zero());
-  normal_force.assign(n, 0.0);
-  stiffness.assign(loads ? n : 0, 0.0);
-  damping.assign(loads ? n : 0, 0.0);
-  energy.assign(n, 0.0);
 }
 
 }  // namespace pavedem

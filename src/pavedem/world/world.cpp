@@ -206,16 +206,38 @@ void World::rebuild_lists() {
   const double extra = reach + skin_;
   search_.particle_pairs(settings.neighbor, particles.x, particles.radius, extra, keys_);
   pp_.adopt(keys_);
-  NeighborSearch::wall_pairs(particles.x, particles.radius, walls, extra, keys_);
+  search_.wall_pairs(particles.x, particles.radius, walls, extra, keys_);
   pw_.adopt(keys_);
-  for (std::size_t k = 0; k < pp_.size(); ++k)
-    pp_.law[k] = static_cast<std::int16_t>(
-        interactions.index(particles.material[pp_.i[k]], particles.material[pp_.j[k]]));
-  for (std::size_t k = 0; k < pw_.size(); ++k)
-    pw_.law[k] =
-        static_cast<std::int16_t>(interactions.index(particles.material[pw_.i[k]], walls[pw_.j[k]].material));
+  // The laws of the new pairs, the displacement reference and the bounding box: per particle or per contact, in
+  // parallel (minima and maxima do not depend on the order they are taken in).
+  const std::size_t n = particles.size(), npp = pp_.size(), npw = pw_.size();
+  x_ref_.resize(n);
+  const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
+  box_lo_.assign(nt, Vec3::Constant(std::numeric_limits<double>::infinity()));
+  box_hi_.assign(nt, Vec3::Constant(-std::numeric_limits<double>::infinity()));
+  box_r_.assign(nt, 0.0);
+#pragma omp parallel if (n > kParallelMin)
+  {
+    const std::size_t tn = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const Particles& P = particles;
+    for (std::size_t k = npp * t / tn; k < npp * (t + 1) / tn; ++k)
+      pp_.law[k] = static_cast<std::int16_t>(interactions.index(P.material[pp_.i[k]], P.material[pp_.j[k]]));
+    for (std::size_t k = npw * t / tn; k < npw * (t + 1) / tn; ++k)
+      pw_.law[k] = static_cast<std::int16_t>(interactions.index(P.material[pw_.i[k]], walls[pw_.j[k]].material));
+    Vec3 lo = box_lo_[t], hi = box_hi_[t];
+    double rmax = 0.0;
+    for (std::size_t p = n * t / tn; p < n * (t + 1) / tn; ++p) {
+      x_ref_[p] = P.x[p];
+      lo = lo.cwiseMin(P.x[p]);
+      hi = hi.cwiseMax(P.x[p]);
+      rmax = std::max(rmax, P.radius[p]);
+    }
+    box_lo_[t] = lo;
+    box_hi_[t] = hi;
+    box_r_[t] = rmax;
+  }
   build_adjacency();
-  x_ref_ = particles.x;
   wall_point_ref_.resize(walls.size());
   wall_q_ref_.resize(walls.size());
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -225,10 +247,10 @@ void World::rebuild_lists() {
   // How far from a wall's point a contact can lie: the particles' bounding box, seen from the wall.
   Vec3 bmin = Vec3::Constant(std::numeric_limits<double>::infinity()), bmax = -bmin;
   double rmax = 0.0;
-  for (std::size_t i = 0; i < particles.size(); ++i) {
-    bmin = bmin.cwiseMin(particles.x[i]);
-    bmax = bmax.cwiseMax(particles.x[i]);
-    rmax = std::max(rmax, particles.radius[i]);
+  for (std::size_t t = 0; t < nt; ++t) {
+    bmin = bmin.cwiseMin(box_lo_[t]);
+    bmax = bmax.cwiseMax(box_hi_[t]);
+    rmax = std::max(rmax, box_r_[t]);
   }
   wall_extent_ = 0.0;
   if (!particles.x.empty())
@@ -569,7 +591,10 @@ double World::kick_drift() {
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const double start = omp_get_wtime();
     d2max = kick_drift_range(particles, x_ref_.data(), thread_split(t, nt), thread_split(t + 1, nt), 0.5 * dt_, dt_);
+    // Timed for balance_threads() with the force phase, whose split it shares: the shares even out the two together.
+    if (thread_clock_.size() == nt && split_.size() == nt + 1) thread_clock_[t].seconds += omp_get_wtime() - start;
   }
   return d2max;
 }

@@ -162,7 +162,7 @@ class World {
   std::vector<std::uint32_t> first_i_;     // per particle, the smallest i of its contacts (i, p), or p itself
   // Thread balance (balance_threads): cumulative work shares (nt + 1, from 0 to 1), the split they give (nt + 1
   // particles, empty when stale), and per thread the seconds and work units (contacts as i plus particles) of its
-  // force phase since the last rebalance, one cache line each.
+  // kick-drift and force phases since the last rebalance, one cache line each.
   struct alignas(64) ThreadClock {
     double seconds = 0.0, work = 0.0;
   };
@@ -174,6 +174,8 @@ class World {
   bool shares_pinned_ = false;
   // State at the last rebuild, to decide the next one.
   std::vector<Vec3> x_ref_;
+  std::vector<Vec3> box_lo_, box_hi_;  // per thread, at a rebuild (rebuild_lists)
+  std::vector<double> box_r_;
   std::vector<Vec3> wall_point_ref_;
   std::vector<Quat> wall_q_ref_;
   double wall_extent_ = 0.0;  // farthest a contact can be from a wall's point, m
