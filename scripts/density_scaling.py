@@ -4,8 +4,9 @@ scripts/validate_density_scaling.sh).
 
 Usage: /usr/bin/python3 scripts/density_scaling.py RUN_DIR
   RUN_DIR  folders <variant>_s<seed> of the built-in default, 20 gyrations each: S1, S4, S16, S64 (density scaling
-           1, 4, 16, 64 at the default's speed-up 8) and U32 (no scaling, speed-up 32).
-Per run: %Gmm at gyrations 0, 1 and 20, the slope of %Gmm per decade of N (N = 1-20), the packing gained in gyration
+           1, 4, 16, 64 at the default's speed-up 8) and U32 (no scaling, speed-up 32); and U1 (no scaling, speed-up
+           1: the lab's pace), 10 gyrations, whose measures at N = 20 are left empty.
+Per run: %Gmm at gyrations 0, 1, 10 and 20, the slope of %Gmm per decade of N (N = 1-20), the packing gained in gyration
 1 by the bottom and the top half, the sensors' stabilised relative rotation (cycles 11-20), the inertial number, the
 steps per gyration and the wall time. Per variant: the mean and sd over the specimens (seeds), and the mean and sd of
 the paired difference from the unscaled run of the same specimen. Prints the table quoted in docs/validation.md and
@@ -22,25 +23,28 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from ensemble_gyratory import CYCLES, halves_gain, slope, stabilised  # noqa: E402
 from plot_gyratory import DATA, IMG, curve, plt  # noqa: E402
 
-VARIANTS = ["S1", "S4", "S16", "S64", "U32"]
-LABEL = {"S1": "no scaling (speed-up 8)", "S4": "density scaling 4", "S16": "density scaling 16",
+VARIANTS = ["U1", "S1", "S4", "S16", "S64", "U32"]
+SHORT = 10  # gyrations of the U1 runs
+LABEL = {"U1": "no scaling, speed-up 1 (the lab's pace)", "S1": "no scaling (speed-up 8)", "S4": "density scaling 4", "S16": "density scaling 16",
          "S64": "density scaling 64", "U32": "no scaling, speed-up 32"}
-METRICS = [("gmm0", "%Gmm N=0"), ("gmm1", "%Gmm N=1"), ("gmm20", "%Gmm N=20"), ("slope", "slope/decade"),
+METRICS = [("gmm0", "%Gmm N=0"), ("gmm1", "%Gmm N=1"), ("gmm10", "%Gmm N=10"), ("gmm20", "%Gmm N=20"), ("slope", "slope/decade"),
            ("gain_bottom", "gain bottom g1"), ("gain_top", "gain top g1"), ("upper", "upper deg"),
            ("lower", "lower deg")]
 
 
 def measure(run):
     n, _, gmm = curve(run)
-    if n.max() < CYCLES:
+    if n.max() < SHORT:
         return None
+    full = n.max() >= CYCLES
     at = {int(k): v for k, v in zip(n, gmm)}
     with open(os.path.join(run, "summary.json")) as f:
         j = json.load(f)
     g = j["gyratory"]
-    st = stabilised(run)
+    st = stabilised(run) if full else {}
     gain = halves_gain(run)
-    return {"gmm0": at[0], "gmm1": at[1], "gmm20": at[CYCLES], "slope": slope(run),
+    return {"gmm0": at[0], "gmm1": at[1], "gmm10": at[SHORT], "gmm20": at[CYCLES] if full else np.nan,
+            "slope": slope(run) if full else np.nan,
             "gain_bottom": gain[0] if gain else np.nan, "gain_top": gain[1] if gain else np.nan,
             "upper": st.get("upper", np.nan), "lower": st.get("lower", np.nan),
             "inertial": g.get("inertial_number", np.nan), "dt": j["dt"],
@@ -62,7 +66,7 @@ def main():
         if v in VARIANTS and m:
             runs[(v, int(seed))] = m
     # Runs written before summary.json had the inertial number: I grows as sqrt(scaling) x speed-up.
-    factor = {"S1": 1.0, "S4": 2.0, "S16": 4.0, "S64": 8.0, "U32": 4.0}
+    factor = {"U1": 0.125, "S1": 1.0, "S4": 2.0, "S16": 4.0, "S64": 8.0, "U32": 4.0}
     for (v, s), m in runs.items():
         if np.isnan(m["inertial"]):
             known = [(w, runs[(w, s)]["inertial"]) for w in VARIANTS if (w, s) in runs and
@@ -104,8 +108,9 @@ def main():
         have = [s for s in seeds if (v, s) in runs]
         if not have:
             continue
-        g = np.array([runs[(v, s)]["curve"][1][:CYCLES + 1] for s in have])
-        n = np.arange(1, CYCLES + 1)
+        last = min(CYCLES, min(int(runs[(v, s)]["curve"][0].max()) for s in have))
+        g = np.array([runs[(v, s)]["curve"][1][:last + 1] for s in have])
+        n = np.arange(1, last + 1)
         mean = g.mean(axis=0)[1:]
         ax.plot(n, mean, "-o", ms=2.5, color=f"C{k}",
                 label=f"{LABEL[v]} (I = {np.nanmean([runs[(v, s)]['inertial'] for s in have]):.1e})")
@@ -123,13 +128,19 @@ def main():
         if not have:
             continue
         I = np.nanmean([runs[(v, s)]["inertial"] for s in have])
-        d = [runs[(v, s)]["gmm20"] - runs[("S1", s)]["gmm20"] for s in have]
-        ax.errorbar([I * (1.06 if v == "U32" else 1.0)], [np.mean(d)], yerr=[np.std(d, ddof=1) if len(d) > 1 else 0.0], fmt="o", color=f"C{k}",
-                    capsize=3, label=LABEL[v])
+        shift = 1.06 if v == "U32" else 1.0
+        for key, fmt, at_n in (("gmm20", "o", 20), ("gmm10", "s", 10)):
+            d = [runs[(v, s)][key] - runs[("S1", s)][key] for s in have]
+            if np.isnan(d).all():
+                continue
+            ax.errorbar([I * shift * (1.0 if at_n == 20 else 0.94)], [np.mean(d)],
+                        yerr=[np.std(d, ddof=1) if len(d) > 1 else 0.0], fmt=fmt,
+                        mfc=f"C{k}" if at_n == 20 else "none", color=f"C{k}", capsize=3,
+                        label=f"{LABEL[v]}, N = {at_n}")
     ax.axhline(0.0, color="0.5", lw=0.8)
     ax.set_xscale("log")
     ax.set_xlabel("inertial number I")
-    ax.set_ylabel("%Gmm at N = 20, minus no scaling's")
+    ax.set_ylabel("%Gmm at N = 20 (filled) or 10 (open), minus speed-up 8's")
     ax.set_title("Paired by specimen (mean +- sd)")
     ax.legend(fontsize=7)
     fig.tight_layout()

@@ -3,9 +3,11 @@
 # gyrations, for each specimen seed (default 2025 1 2 3 4) at simulation.density_scaling = 1, 4, 16 and 64, and at
 # scaling 1 with the gyration speed-up raised from 8 to 32 (the same inertial number as scaling 16 at speed-up 8,
 # for the same number of steps per gyration), two runs at a time on one thread each, into runs/validate_scaling/.
+# VARIANTS="U1" (not in the default set) runs the lab's pace instead: scaling 1 at speed-up 1, 10 gyrations (each
+# gyration 8 times the steps of the default's; about 22 minutes a specimen on one thread).
 # A run whose summary.json is already there is not redone. Then scripts/density_scaling.py compares them.
 # About 40 minutes on 2 cores (the unscaled runs are most of it).
-#   bash scripts/validate_density_scaling.sh [SEED ...]
+#   [VARIANTS="S1 S4 S16 S64 U32"] bash scripts/validate_density_scaling.sh [SEED ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=runs/validate_scaling
@@ -14,10 +16,11 @@ seeds=("$@")
 ((${#seeds[@]})) || seeds=(2025 1 2 3 4)
 jobs=()
 for s in "${seeds[@]}"; do
-  for v in S1 S4 S16 S64 U32; do
+  for v in ${VARIANTS:-S1 S4 S16 S64 U32}; do
     case $v in
-      S*) set_=(--set "simulation.density_scaling=${v#S}") ;;
-      U*) set_=(--set "gyratory.speed_up=${v#U}") ;;
+      S*) set_=(--set "simulation.density_scaling=${v#S}" --set gyratory.gyrations=20) ;;
+      U1) set_=(--set "gyratory.speed_up=1" --set gyratory.gyrations=10) ;;
+      U*) set_=(--set "gyratory.speed_up=${v#U}" --set gyratory.gyrations=20) ;;
     esac
     d=$out/${v}_s$s
     [ -f "$d/summary.json" ] && continue
@@ -27,7 +30,7 @@ done
 run() {  # dir|sets|seed
   IFS='|' read -r d sets s <<<"$1"
   # shellcheck disable=SC2086
-  ./build/pavedem run --out "$d" $sets --set simulation.seed="$s" --set gyratory.gyrations=20 --threads 1 \
+  ./build/pavedem run --out "$d" $sets --set simulation.seed="$s" --threads 1 \
     >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
 }
 for ((k = 0; k < ${#jobs[@]}; k += 2)); do
