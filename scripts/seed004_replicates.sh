@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Replicate specimens of seed 004's five gradations (docs/validation.md, "Seed 004's five gradations at full
+# length"): does the top compact before the bottom over gyrations 0-20 (seed 004, Fig. 6) in most specimens, or was
+# the full-length set's 3 of 5 one draw? Each gradation as in the full-length set (density scaling 16, stone
+# 1e9 Pa, plates following the mould), 20 gyrations, with the specimen drawn from each SEED (default 1 2), two runs
+# at a time on one thread each, into ${OUT}<gradation>_s<seed>/ (OUT defaults to runs/seed004_rep_). A run whose
+# summary.json is there is not redone. Then the packing the lower and the upper half gained over gyrations 0-20, per
+# specimen, with the full-length runs of the examples' own seed (2004) from FULL (default runs/seed004_S16_E1e9/)
+# when they are there; written to CSV (default docs/data/seed004_replicates_S16.csv). About 30 minutes on 2 cores.
+#   bash scripts/seed004_replicates.sh [SEED ...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT=${OUT:-runs/seed004_rep_}
+FULL=${FULL:-runs/seed004_S16_E1e9/}
+CSV=${CSV:-docs/data/seed004_replicates_S16.csv}
+seeds=("$@")
+((${#seeds[@]})) || seeds=(1 2)
+grads=(upper mid lower sma superpave)
+jobs=()
+for s in "${seeds[@]}"; do
+  for g in "${grads[@]}"; do
+    [ -f "${OUT}${g}_s$s/summary.json" ] || jobs+=("$g|$s")
+  done
+done
+run() {  # gradation|seed
+  IFS='|' read -r g s <<<"$1"
+  local d=${OUT}${g}_s$s
+  ./build/pavedem run "examples/seed004_$g.toml" --out "$d" --threads 1 --set simulation.seed="$s" \
+    --set gyratory.gyrations=20 --set simulation.density_scaling=16 --set 'material[0].youngs_modulus=1e9' \
+    >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
+}
+for ((k = 0; k < ${#jobs[@]}; k += 2)); do
+  run "${jobs[k]}" &
+  if ((k + 1 < ${#jobs[@]})); then run "${jobs[k + 1]}" & fi
+  wait
+done
+/usr/bin/python3 - "$OUT" "$FULL" "$CSV" "${seeds[@]}" <<'PY'
+import os, sys
+sys.path.insert(0, "scripts")
+from plot_gyratory import half_means, packing_by_gyration
+out, full, csv, seeds = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+rows = ["gradation,seed,lower_gain_0_20,upper_gain_0_20,top_first"]
+print(f"{'gradation':10} {'seed':>5}  lower / upper half gained, N 0-20")
+total = top = 0
+for g in ("upper", "mid", "lower", "sma", "superpave"):
+    runs = [(2004, f"{full}{g}")] + [(int(s), f"{out}{g}_s{s}") for s in seeds]
+    n = t = 0
+    for seed, run in runs:
+        if not os.path.exists(f"{run}/layers.csv"):
+            continue
+        by_g = packing_by_gyration(run)
+        if 0 not in by_g or 20 not in by_g:
+            print(f"{g:10} {seed:5}  (no layers at gyrations 0 and 20: stopped early?)")
+            continue
+        (b0, t0), (b20, t20) = half_means(by_g[0]), half_means(by_g[20])
+        lo, up = b20 - b0, t20 - t0
+        n += 1
+        t += up > lo
+        print(f"{g:10} {seed:5}  {lo:.4f} / {up:.4f}  {'top first' if up > lo else 'bottom first'}")
+        rows.append(f"{g},{seed},{lo:.6f},{up:.6f},{int(up > lo)}")
+    print(f"{g:10} top first in {t} of {n}")
+    total += n
+    top += t
+print(f"all gradations: top first in {top} of {total} specimens")
+with open(csv, "w") as f:
+    f.write("\n".join(rows) + "\n")
+PY
