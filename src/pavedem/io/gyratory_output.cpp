@@ -210,7 +210,8 @@ nlohmann::json GyratoryRecorder::summary(const World& w, const GyratoryCompactor
   j["inertial_number"] = g.inertial_number(w);
   j["inertial_number_note"] =
       "I = 2 pi f theta d sqrt(rho density_scaling / p): f gyrations per simulated s, theta the angle (rad), d the "
-      "volume-weighted mean diameter, rho the particles' density, p the pressure; quasi-static below about 1e-3";
+      "volume-weighted mean diameter, rho the particles' density, p the pressure; quasi-static below about 1e-3 by the usual rule, though the built-in default's %Gmm at N = 10 still "
+      "rises by about 0.2 per halving of I from 2.7e-4 to 3.4e-5 (docs/validation.md)";
   if (done > 0 && f_.wall_at_first >= 0.0)
     j["wall_seconds_per_gyration"] = (wall_seconds - f_.wall_at_first) / done;
   j["mix"] = {{"mass_kg", g.mix.mass},

@@ -1070,7 +1070,8 @@ std::string describe(const Scene& s) {
                          w.settings.density_scaling,
                          I > 1e-3 ? ": above 1e-3, not quasi-static; inertia shapes the result (lower speed_up or "
                                     "simulation.density_scaling)"
-                                  : ", below 1e-3: quasi-static");
+                                  : ", below 1e-3 (the usual quasi-static limit); the default's %Gmm still rises by about 0.2 "
+                                    "per halving below it (docs/validation.md)");
     }
     if (!g.tracked_ids.empty())
       out += fmt::format("  tracked     {} particles near each sensor (tracked.csv)\n", c.track_near);

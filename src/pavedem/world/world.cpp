@@ -273,27 +273,58 @@ void starts_by_particle(const std::vector<std::uint32_t>& i, std::size_t n, std:
 }  // namespace
 
 void World::build_adjacency() {
-  const std::size_t n = particles.size();
-  adj_start_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < pp_.size(); ++k) {
-    ++adj_start_[pp_.i[k] + 1];
-    ++adj_start_[pp_.j[k] + 1];
-  }
-  for (std::size_t p = 0; p < n; ++p) adj_start_[p + 1] += adj_start_[p];
-  adj_.resize(adj_start_[n]);
-  std::vector<std::uint32_t> fill(adj_start_.begin(), adj_start_.end() - 1);
-  for (std::size_t k = 0; k < pp_.size(); ++k) {
-    adj_[fill[pp_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
-    adj_[fill[pp_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-  }
-  // pp_ is sorted by (i, j): particle p's contacts as i are [pp_start_[p], pp_start_[p + 1]). Its entries as j come
-  // first in its adjacency, sorted by i: the first one names the smallest i it waits for (compute_forces).
-  starts_by_particle(pp_.i, n, pp_start_);
+  // Particle p's adjacency lists its contacts in contact order, 2k + 1 where p is the contact's j, 2k where it is its
+  // i. Built on every thread in that order: each thread counts the entries of one block of contacts per particle,
+  // a prefix over (particle, thread) gives each thread its first slot per particle, and each thread fills its own.
+  const std::size_t n = particles.size(), nc = pp_.size();
+  const int nthreads = n > kParallelMin ? omp_get_max_threads() : 1;
+  adj_start_.resize(n + 1);
+  adj_count_.resize(static_cast<std::size_t>(nthreads) * n);
+  pp_start_.resize(n + 1);
   first_i_.resize(n);
-  for (std::size_t p = 0; p < n; ++p) {
-    const bool as_j = adj_start_[p] < adj_start_[p + 1] && (adj_[adj_start_[p]] & 1u);
-    first_i_[p] = as_j ? pp_.i[adj_[adj_start_[p]] >> 1] : static_cast<std::uint32_t>(p);
+#pragma omp parallel num_threads(nthreads) if (nthreads > 1)
+  {
+    const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t kb = nc * t / nt, ke = nc * (t + 1) / nt;
+    std::uint32_t* count = adj_count_.data() + t * n;
+    std::fill_n(count, n, 0u);
+    for (std::size_t k = kb; k < ke; ++k) {
+      ++count[pp_.i[k]];
+      ++count[pp_.j[k]];
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      std::uint32_t run = 0;
+      for (std::size_t p = 0; p < n; ++p) {
+        adj_start_[p] = run;
+        for (std::size_t u = 0; u < nt; ++u) {
+          const std::uint32_t v = adj_count_[u * n + p];
+          adj_count_[u * n + p] = run;
+          run += v;
+        }
+      }
+      adj_start_[n] = run;
+      adj_.resize(run);
+    }  // implied barrier
+    for (std::size_t k = kb; k < ke; ++k) {
+      adj_[count[pp_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
+      adj_[count[pp_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+    }
+#pragma omp barrier
+    // pp_ is sorted by (i, j): particle p's contacts as i are [pp_start_[p], pp_start_[p + 1]), found by a binary
+    // search per particle. Its entries as j come first in its adjacency, sorted by i: the first one names the
+    // smallest i it waits for (compute_forces).
+    const std::size_t pb = n * t / nt, pe = n * (t + 1) / nt;
+    for (std::size_t p = pb; p < pe; ++p) {
+      pp_start_[p] = static_cast<std::uint32_t>(
+          std::lower_bound(pp_.i.begin(), pp_.i.end(), static_cast<std::uint32_t>(p)) - pp_.i.begin());
+      const bool as_j = adj_start_[p] < adj_start_[p + 1] && (adj_[adj_start_[p]] & 1u);
+      first_i_[p] = as_j ? pp_.i[adj_[adj_start_[p]] >> 1] : static_cast<std::uint32_t>(p);
+    }
   }
+  pp_start_[n] = static_cast<std::uint32_t>(nc);
   starts_by_particle(pw_.i, n, wall_start_);  // pw_ is sorted by particle too
   split_.clear();                              // the thread split follows the new lists (balance_threads)
 }

@@ -157,6 +157,7 @@ class World {
   ContactSet pp_{false}, pw_;  // particle pairs feed no servo: no stiffness or damping kept
   // Per particle, the particle contacts it takes part in: entry 2k (as i) or 2k+1 (as j), in contact order.
   std::vector<std::uint32_t> adj_start_, adj_;
+  std::vector<std::uint32_t> adj_count_;  // per thread and particle, while the adjacency is built
   std::vector<std::uint32_t> wall_start_;  // per particle, its range in pw_ (sorted by particle)
   std::vector<std::uint32_t> pp_start_;    // per particle, its contacts as i: a range of pp_ (sorted by (i, j))
   std::vector<std::uint32_t> first_i_;     // per particle, the smallest i of its contacts (i, p), or p itself
