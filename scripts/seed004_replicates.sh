@@ -29,11 +29,8 @@ run() {  # gradation|seed
     --set gyratory.gyrations=20 --set simulation.density_scaling=16 --set 'material[0].youngs_modulus=1e9' \
     >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
 }
-for ((k = 0; k < ${#jobs[@]}; k += 2)); do
-  run "${jobs[k]}" &
-  if ((k + 1 < ${#jobs[@]})); then run "${jobs[k + 1]}" & fi
-  wait
-done
+source scripts/two_at_a_time.sh
+two_at_a_time run ${jobs[@]+"${jobs[@]}"}
 /usr/bin/python3 - "$OUT" "$FULL" "$CSV" "${seeds[@]}" <<'PY'
 import os, sys
 sys.path.insert(0, "scripts")

@@ -33,9 +33,6 @@ run() {  # dir|sets|seed
   ./build/pavedem run --out "$d" $sets --set simulation.seed="$s" --threads 1 \
     >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
 }
-for ((k = 0; k < ${#jobs[@]}; k += 2)); do
-  run "${jobs[k]}" &
-  if ((k + 1 < ${#jobs[@]})); then run "${jobs[k + 1]}" & fi
-  wait
-done
+source scripts/two_at_a_time.sh
+two_at_a_time run ${jobs[@]+"${jobs[@]}"}
 /usr/bin/python3 scripts/density_scaling.py "$out"

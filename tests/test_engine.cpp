@@ -7,6 +7,7 @@
 
 #include "pavedem/scenario/fill.hpp"
 #include "util.hpp"
+#include "pavedem/core/thread_slots.hpp"
 #include "pavedem/contact/hertz_hand.hpp"
 #include "pavedem/contact/hertz_mindlin.hpp"
 
@@ -103,6 +104,41 @@ TEST(Neighbor, CellListsFindExactlyTheBruteForcePairsInADenseBed) {
   slow.particle_pairs(NeighborMethod::Brute, w.particles.x, w.particles.radius, 1e-4, b);
   EXPECT_GT(a.size(), w.particles.size());
   EXPECT_EQ(a, b);
+}
+
+TEST(Neighbor, CellListsAndWallPairsAreTheSameOnAnyThreadCount) {
+  // The binning and the wall pairs are split between threads: 1, 2 and 3 threads find the brute-force pairs, and the
+  // same wall pairs in the same order.
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  polydisperse_cloud(x, r, 3000, 7);
+  std::vector<PairKey> brute, walls1;
+  NeighborSearch().particle_pairs(NeighborMethod::Brute, x, r, 1e-3, brute);
+  World w = poured_bed(800, NeighborMethod::Cells, 0.04);
+  const int before = omp_get_max_threads();
+  for (int t : {1, 2, 3}) {
+    omp_set_num_threads(t);
+    NeighborSearch s;
+    std::vector<PairKey> a, wp;
+    s.particle_pairs(NeighborMethod::Cells, x, r, 1e-3, a);
+    EXPECT_EQ(a, brute) << t << " threads";
+    s.wall_pairs(w.particles.x, w.particles.radius, w.walls, 2e-3, wp);
+    if (t == 1) walls1 = wp;
+    EXPECT_GT(wp.size(), 0u);
+    EXPECT_EQ(wp, walls1) << t << " threads";
+  }
+  omp_set_num_threads(before);
+}
+
+TEST(Neighbor, ThreadSlotsKeepTheSerialOrder) {
+  // Two threads, three items: thread 0 has 2, 0, 1 entries, thread 1 has 1, 3, 0. Item 0's slots 0-1 go to thread 0
+  // and slot 2 to thread 1, item 1's slots 3-5 to thread 1, item 2's slot 6 to thread 0 (thread 1 has none there:
+  // its slot would be 7).
+  std::uint32_t counts[6] = {2, 0, 1, 1, 3, 0}, start[4];
+  EXPECT_EQ(thread_slots(counts, 2, 3, start), 7u);
+  const std::uint32_t first[6] = {0, 3, 6, 2, 3, 7}, item[4] = {0, 3, 6, 7};
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(counts[k], first[k]) << k;
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(start[k], item[k]) << k;
 }
 
 TEST(Neighbor, SmallParticlesDoNotScanTheWholeCellOfALargeOne) {

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pavedem/core/thread_slots.hpp"
+
 namespace pavedem {
 
 void NeighborSearch::particle_pairs(NeighborMethod method, const std::vector<Vec3>& x, const std::vector<double>& r,
@@ -90,20 +92,7 @@ void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>
     }
 #pragma omp barrier
 #pragma omp single
-    {
-      // Each (cell, thread) count becomes that thread's first slot in the cell.
-      std::uint32_t run = 0;
-      for (std::size_t c = 0; c < ncell; ++c) {
-        cell_start_[c] = run;
-        for (std::size_t u = 0; u < nt; ++u) {
-          const std::uint32_t v = thread_count_[u * ncell + c];
-          thread_count_[u * ncell + c] = run;
-          run += v;
-        }
-      }
-      cell_start_[ncell] = run;
-      cell_items_.resize(run);
-    }  // implied barrier
+    cell_items_.resize(thread_slots(thread_count_.data(), nt, ncell, cell_start_.data()));  // implied barrier
     for (std::size_t i = b; i < e; ++i)
       for (std::int32_t cz = lo_[3 * i + 2]; cz <= hi_[3 * i + 2]; ++cz)
         for (std::int32_t cy = lo_[3 * i + 1]; cy <= hi_[3 * i + 1]; ++cy)

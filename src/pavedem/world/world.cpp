@@ -8,6 +8,8 @@
 #include <cmath>
 #include <limits>
 
+#include "pavedem/core/thread_slots.hpp"
+
 namespace pavedem {
 
 // Below this many particles a parallel region costs more than it saves.
@@ -295,19 +297,7 @@ void World::build_adjacency() {
     }
 #pragma omp barrier
 #pragma omp single
-    {
-      std::uint32_t run = 0;
-      for (std::size_t p = 0; p < n; ++p) {
-        adj_start_[p] = run;
-        for (std::size_t u = 0; u < nt; ++u) {
-          const std::uint32_t v = adj_count_[u * n + p];
-          adj_count_[u * n + p] = run;
-          run += v;
-        }
-      }
-      adj_start_[n] = run;
-      adj_.resize(run);
-    }  // implied barrier
+    adj_.resize(thread_slots(adj_count_.data(), nt, n, adj_start_.data()));  // implied barrier
     for (std::size_t k = kb; k < ke; ++k) {
       adj_[count[pp_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
       adj_[count[pp_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
