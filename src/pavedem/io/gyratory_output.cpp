@@ -190,8 +190,7 @@ nlohmann::json GyratoryRecorder::summary(const World& w, const GyratoryCompactor
   j["mould_diameter_mm"] = 2e3 * s.radius;
   if (!f_.height.empty())
     j["coarse_packing_percent_final"] = 100.0 * g.coarse_volume / (kPi * s.radius * s.radius * f_.height.back());
-  if (g.coarse_estimate && coarse_estimate_limit(g.mix) > 0.0) {
-    const double limit = coarse_estimate_limit(g.mix);
+  if (const double limit = g.coarse_estimate ? coarse_estimate_limit(g.mix) : 0.0; limit > 0.0) {
     j["coarse_estimate_limit_packing_percent"] = 100.0 * limit;
     const double top = f_.gmm.empty() ? 0.0 : *std::max_element(f_.gmm.begin(), f_.gmm.end());
     if (top > 100.0)
@@ -210,8 +209,9 @@ nlohmann::json GyratoryRecorder::summary(const World& w, const GyratoryCompactor
   j["inertial_number"] = g.inertial_number(w);
   j["inertial_number_note"] =
       "I = 2 pi f theta d sqrt(rho density_scaling / p): f gyrations per simulated s, theta the angle (rad), d the "
-      "volume-weighted mean diameter, rho the particles' density, p the pressure; quasi-static below about 1e-3 by the usual rule, though the built-in default's %Gmm at N = 10 still "
-      "rises by about 0.2 per halving of I from 2.7e-4 to 3.4e-5 (docs/validation.md)";
+      "volume-weighted mean diameter, rho the particles' density, p the pressure; quasi-static below about 1e-3 by "
+      "the usual rule, though the built-in default's %Gmm at N = 10 still rises by about 0.2 per halving of I from "
+      "2.7e-4 to 3.4e-5 (docs/validation.md)";
   if (done > 0 && f_.wall_at_first >= 0.0)
     j["wall_seconds_per_gyration"] = (wall_seconds - f_.wall_at_first) / done;
   j["mix"] = {{"mass_kg", g.mix.mass},

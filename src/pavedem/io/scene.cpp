@@ -1049,10 +1049,10 @@ std::string describe(const Scene& s) {
     out += fmt::format("  specimen    mix {:.4g} kg (simulated {:.4g} kg), Gmm {:.4g}, fines below {:g} mm {}, %Gmm by {}\n",
                        g.mix.mass, g.specimen_mass, g.mix.gmm, g.mix.cutoff * 1e3, fines,
                        g.coarse_estimate ? "the seed 004 coarse estimate" : "mass and height");
-    if (g.coarse_estimate)
-      out += fmt::format("  estimate    reads 100 %Gmm at a coarse packing of {:.1f} % (fines and binder {:.0f} % of the coarse "
-                         "volume); a denser skeleton has no room for them (seed 004: no stone-on-stone skeleton)\n",
-                         100.0 * coarse_estimate_limit(g.mix), 100.0 * (1.0 / coarse_estimate_limit(g.mix) - 1.0));
+    if (const double limit = g.coarse_estimate ? coarse_estimate_limit(g.mix) : 0.0; limit > 0.0)
+      out += fmt::format("  estimate    reads 100 %Gmm at a coarse packing of {:.1f} % (fines and binder {:.0f} % of the "
+                         "coarse volume); a denser skeleton has no room for them (seed 004: no stone-on-stone skeleton)\n",
+                         100.0 * limit, 100.0 * (1.0 / limit - 1.0));
     std::string classes;
     for (std::size_t k = 0; k < g.groups.size(); ++k)
       classes += fmt::format("{}{}: {}", k ? ", " : "", g.groups[k], g.group_count[k]);
@@ -1070,8 +1070,8 @@ std::string describe(const Scene& s) {
                          w.settings.density_scaling,
                          I > 1e-3 ? ": above 1e-3, not quasi-static; inertia shapes the result (lower speed_up or "
                                     "simulation.density_scaling)"
-                                  : ", below 1e-3 (the usual quasi-static limit); the default's %Gmm still rises by about 0.2 "
-                                    "per halving below it (docs/validation.md)");
+                                  : ", below 1e-3 (the usual quasi-static limit); the default's %Gmm still rises by "
+                                    "about 0.2 per halving below it (docs/validation.md)");
     }
     if (!g.tracked_ids.empty())
       out += fmt::format("  tracked     {} particles near each sensor (tracked.csv)\n", c.track_near);
