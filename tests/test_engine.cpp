@@ -33,9 +33,10 @@ void polydisperse_cloud(std::vector<Vec3>& x, std::vector<double>& r, std::size_
 }
 
 /// A settling bed: `n` spheres poured into a box with five walls, Hertz-Mindlin with friction.
-World poured_bed(std::size_t n, NeighborMethod method, double height = 0.025) {
+World poured_bed(std::size_t n, NeighborMethod method, double height = 0.025, double skin = 0.0) {
   World w;
   w.settings.neighbor = method;
+  w.settings.skin = skin;
   add_material(w, "m", 2500, 5e7, 0.25);
   hertz_everywhere(w, 0.5, 0.5);
   const double L = 0.04;
@@ -139,6 +140,39 @@ TEST(Neighbor, ThreadSlotsKeepTheSerialOrder) {
   const std::uint32_t first[6] = {0, 3, 6, 2, 3, 7}, item[4] = {0, 3, 6, 7};
   for (int k = 0; k < 6; ++k) EXPECT_EQ(counts[k], first[k]) << k;
   for (int k = 0; k < 4; ++k) EXPECT_EQ(start[k], item[k]) << k;
+}
+
+TEST(Neighbor, ListsAreRebuiltBeforeAnyParticleMovesHalfTheSkin) {
+  // The step decides whether the lists last before its drift, from bounds the last step kept (World::step): no
+  // particle may then have moved more than half the skin from where it was at the last rebuild. A pour at 0.3 m/s
+  // with a fixed skin of 20 um rebuilds every few steps; the reference positions are taken, by id, after each step
+  // that rebuilt (nothing moves a particle after the rebuild within a step).
+  const RestoreThreadCount restore;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const double skin = 2e-5;
+    World w = poured_bed(600, NeighborMethod::Cells, 0.02, skin);
+    const std::size_t n = w.particles.size();
+    std::vector<Vec3> ref(n);
+    auto take_ref = [&] {
+      for (std::size_t id = 0; id < n; ++id) ref[id] = w.particles.x[w.index_of_id(static_cast<std::int64_t>(id))];
+    };
+    take_ref();
+    double worst = 0.0;
+    for (int s = 0; s < 3000; ++s) {
+      const std::uint64_t before = w.rebuilds();
+      w.step();
+      if (w.rebuilds() != before) {
+        take_ref();
+        continue;
+      }
+      for (std::size_t id = 0; id < n; ++id)
+        worst = std::max(worst, (w.particles.x[w.index_of_id(static_cast<std::int64_t>(id))] - ref[id]).norm());
+    }
+    EXPECT_GT(w.rebuilds(), 100u) << threads << " threads";
+    EXPECT_LE(worst, 0.5 * skin) << threads << " threads";
+    EXPECT_GT(worst, 0.3 * skin) << threads << " threads: the bound is loose";
+  }
 }
 
 TEST(Neighbor, SmallParticlesDoNotScanTheWholeCellOfALargeOne) {

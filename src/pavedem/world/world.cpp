@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -262,6 +263,7 @@ void World::rebuild_lists() {
                           (c & 4) ? bmax.z() : bmin.z());
         wall_extent_ = std::max(wall_extent_, (corner - w.point).norm() + rmax + 4.0 * skin_);
       }
+  d2max_ = 0.0;  // x_ref_ is x now
   ++rebuilds_;
 }
 
@@ -319,8 +321,7 @@ void World::build_adjacency() {
   split_.clear();                              // the thread split follows the new lists (balance_threads)
 }
 
-bool World::needs_rebuild(double d2max) const {
-  const double dp = std::sqrt(d2max);
+bool World::needs_rebuild(double dp) const {
   if (2.0 * dp > skin_) return true;
   double dw = 0.0;
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -381,18 +382,21 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
   }
 }
 
-[[gnu::always_inline]] inline void World::sum_particle(std::size_t p, bool kick) {
+[[gnu::always_inline]] inline double World::sum_particle(std::size_t p, bool kick) {
+  return sum_particle_from(p, adj_start_[p], particles.mass[p] * weight_g_, Vec3::Zero(), kick);
+}
+
+[[gnu::always_inline]] inline double World::sum_particle_from(std::size_t p, std::uint32_t s0, Vec3 f, Vec3 t,
+                                                            bool kick) {
   // Per-particle sums in a fixed order (contact order), so the result is the same for any thread count. A contact
   // that carries no load has zero force and torque (PairBatch), so every contact is added without a test: a branch
-  // on the state would be mispredicted often.
+  // on the state would be mispredicted often. f starts as the weight: inertial mass / density_scaling x g.
   Particles& P = particles;
   const Vec3* __restrict FP = pp_.force.data();
   const Vec3* __restrict TI = pp_.torque_i.data();
   const Vec3* __restrict TJ = pp_.torque_j.data();
   const std::uint32_t* __restrict ADJ = adj_.data();
-  Vec3 f = P.mass[p] * weight_g_;  // the weight: inertial mass / density_scaling x g
-  Vec3 t = Vec3::Zero();
-  for (std::uint32_t s = adj_start_[p]; s < adj_start_[p + 1]; ++s) {
+  for (std::uint32_t s = s0; s < adj_start_[p + 1]; ++s) {
     // Without branches (i or j is a coin toss for the predictor): the sign and the torque array are selected.
     // f + (-1 F) is exactly f - F.
     const std::uint32_t e = ADJ[s];
@@ -421,14 +425,15 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
   }
   P.force[p] = f;
   P.torque[p] = t;
+  const double h = 0.5 * dt_;
   if (kick) {
     // The second half kick of the step, fused with the sums to save a pass over the particles.
-    const double h = 0.5 * dt_;
     P.v[p] += (h / P.mass[p]) * f;
     // Spheres: isotropic inertia, so d(omega)/dt = T / I in the world frame. Clumps will integrate the Euler
     // equations in the body frame here (their inertia is not isotropic).
     P.omega[p] += (h / P.inertia[p].x()) * t;
   }
+  return next_speed2(P.v[0].data(), P.force[0].data(), P.mass.data(), p, h);
 }
 
 namespace {
@@ -517,7 +522,7 @@ void World::balance_threads() {
   }
 }
 
-void World::compute_forces(bool kick) {
+void World::compute_forces(bool kick, bool drift) {
   Particles& P = particles;
   const std::size_t n = P.size();
   weight_g_ = settings.gravity / settings.density_scaling;  // exactly settings.gravity without scaling
@@ -530,60 +535,141 @@ void World::compute_forces(bool kick) {
 
   // One pass in chunks of particles, in one parallel region. Every thread takes one contiguous range of particles,
   // about the same number of contacts for each (thread_split(); the contacts are sorted by i: a particle range is a
-  // contact range).
-  // For each chunk of its range it computes the contacts (i, j) with i in the chunk and the chunk's wall contacts,
-  // and then sums the chunk's particles, while their contacts are still in the cache: a particle p's contacts are
-  // (i, p) with i <= p and (p, j), so once the chunk holding p is done, all of them are. Only a particle with a
-  // contact (i, p) whose i lies in an earlier thread's range (kept per particle in first_i_) must wait for that
-  // thread: it is summed after the one barrier, by whichever thread the waiting particles are shared out to. Each
-  // contact and each sum does the same arithmetic in the same order as in any other split, so the result depends
-  // neither on the thread count nor on the split (balance_threads() moves it by timings). The sum also kicks the
-  // particle, which is safe: later chunks, and other threads before the barrier, read only particles not yet summed.
+  // contact range). With `drift` it first drifts its range (the step's first half kick and drift), computes its wall
+  // contacts, which read only its own particles, and waits for the later threads' drift: its contacts (i, j) with j
+  // beyond its range read their particles. No thread waits for an earlier one, so there is no barrier here, and a
+  // thread slower at drifting than another evens out over the whole region (balance_threads).
+  // For each chunk of its range it computes the contacts (i, j) with i in the chunk (and the chunk's wall contacts,
+  // unless done first), and then sums the chunk's particles, while their contacts are still in the cache: a
+  // particle p's contacts are (i, p) with i <= p and (p, j), so once the chunk holding p is done, all of them are.
+  // Only a particle with a contact (i, p) whose i lies in an earlier thread's range (kept per particle in first_i_)
+  // must wait for that thread: it is summed after the one barrier by its own thread. When all those i lie in the
+  // thread just before (the usual case: the ranges follow the Morton order), that thread sums those leading
+  // contacts before the barrier, and the particle's own thread goes on from there (leading_), so each thread reads
+  // its own contacts and writes its own particles, where sharing the waiting particles out pulled contacts and
+  // particle state from one core's cache to the other's and back at the next drift. Each contact and each sum does
+  // the same arithmetic in the same order as in any other split, so the result depends neither on the thread count
+  // nor on the split (balance_threads() moves it by timings). The sum also kicks the particle, which is safe: later
+  // chunks, and other threads before the barrier, read only particles not yet summed. Each sum returns the speed the
+  // particle's next drift gives it; their largest (v2max_) bounds the next step's displacement for its rebuild test.
   constexpr std::size_t kChunk = 1024;
   balance_threads();
-  if (deferred_.size() < static_cast<std::size_t>(omp_get_max_threads()))
+  if (deferred_.size() < static_cast<std::size_t>(omp_get_max_threads())) {
     deferred_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+    leading_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  }
+  const std::size_t wall_blocks = (pw_.size() + kWallBlock - 1) / kWallBlock;
+  if (wall_load_.size() < wall_blocks * walls.size()) wall_load_.resize(wall_blocks * walls.size());
+  const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
+  if (thread_max_.size() < max_threads) thread_max_.resize(max_threads);
+  if (drift_done_.size() < 8 * max_threads) drift_done_.resize(8 * max_threads, 0);
+  constexpr std::size_t kPrefetch = 16;
+  std::size_t region_threads = 1;
 #pragma omp parallel if (n > kParallelMin)
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    if (t == 0) region_threads = nt;
     const std::size_t b = thread_split(t, nt), e = thread_split(t + 1, nt);
     const double start = omp_get_wtime();
+    double waited = 0.0, d2 = 0.0, v2 = 0.0;
+    const double h = 0.5 * dt_;
+    // The drift, when this step's: each thread its own range. Its contacts then read the later threads' particles
+    // too, so it waits for their drift (not for the earlier threads': no contact of its own reads their particles),
+    // doing first what needs only its own particles, the wall contacts.
+    const bool walls_first = drift && t + 1 < nt;
+    if (drift) {
+      d2 = kick_drift_range(P, x_ref_.data(), b, e, h, dt_);
+      if (nt > 1) std::atomic_ref<std::uint64_t>(drift_done_[8 * t]).store(steps_, std::memory_order_release);
+      if (walls_first) {
+        wall_range(wall_start_[b], wall_start_[e]);
+        const double w0 = omp_get_wtime();
+        for (std::size_t u = t + 1; u < nt; ++u)
+          while (std::atomic_ref<std::uint64_t>(drift_done_[8 * u]).load(std::memory_order_acquire) != steps_)
+            __builtin_ia32_pause();
+        waited = omp_get_wtime() - w0;
+      }
+    }
+    const std::size_t b_prev = t > 0 ? thread_split(t - 1, nt) : 0;
     std::vector<std::uint32_t>& waiting = deferred_[t];
     waiting.clear();
     for (std::size_t p0 = b; p0 < e; p0 += kChunk) {
       const std::size_t p1 = std::min(e, p0 + kChunk);
       pair_range(batch, pp_start_[p0], pp_start_[p1]);
-      wall_range(wall_start_[p0], wall_start_[p1]);
+      if (!walls_first) wall_range(wall_start_[p0], wall_start_[p1]);
       for (std::size_t p = p0; p < p1; ++p) {
-        if (first_i_[p] >= b) sum_particle(p, kick);
-        else waiting.push_back(static_cast<std::uint32_t>(p));
+        const std::uint32_t fi = first_i_[p];
+        if (fi >= b) v2 = std::max(v2, sum_particle(p, kick));
+        else if (fi < b_prev) waiting.push_back(static_cast<std::uint32_t>(p));
+        // else: thread t - 1 sums its leading entries (below), and this thread the rest after the barrier.
       }
     }
+    if (t + 1 < nt) {
+      // The next thread's particles whose partners before its range all lie in this one's: their leading sums, over
+      // contacts this thread has just computed. Thread t + 1 finishes them after the barrier, so that neither thread
+      // reads the other's contacts and particles piecemeal.
+      std::vector<LeadingSum>& out = leading_[t + 1];
+      out.clear();
+      const Vec3* __restrict FP = pp_.force.data();
+      const Vec3* __restrict TJ = pp_.torque_j.data();
+      const std::uint32_t* __restrict ADJ = adj_.data();
+      const std::uint32_t* __restrict PI = pp_.i.data();
+      const std::size_t e_next = thread_split(t + 2, nt);
+      for (std::size_t p = e; p < e_next; ++p) {
+        const std::uint32_t fi = first_i_[p];
+        if (fi < b || fi >= e) continue;
+        // The same operations as sum_particle_from() on its first entries: each is (i, p), sign -1, torque_j.
+        Vec3 f = P.mass[p] * weight_g_;
+        Vec3 tq = Vec3::Zero();
+        std::uint32_t s = adj_start_[p];
+        for (; s < adj_start_[p + 1]; ++s) {
+          const std::uint32_t en = ADJ[s];
+          const std::size_t k = en >> 1;
+          if (!(en & 1u) || PI[k] >= e) break;
+          const double sign = 1.0 - 2.0 * static_cast<double>(en & 1u);
+          f += sign * FP[k];
+          tq += TJ[k];
+        }
+        out.push_back(LeadingSum{static_cast<std::uint32_t>(p), s, f, tq});
+      }
+    }
+    // The wall-load blocks that start in this thread's wall contacts: those that end in them now, while their
+    // contacts are in the cache; one that reaches into the next thread's after the barrier.
+    const std::size_t w1 = wall_start_[e];
+    std::size_t block = (wall_start_[b] + kWallBlock - 1) / kWallBlock;
+    for (; (block + 1) * kWallBlock <= w1 || (block * kWallBlock < w1 && w1 == pw_.size()); ++block)
+      wall_block_sums(block);
+    const bool straddles = block * kWallBlock < w1;
     if (thread_clock_.size() == nt && split_.size() == nt + 1) {  // timings for balance_threads(), never results
-      thread_clock_[t].seconds += omp_get_wtime() - start;
+      thread_clock_[t].seconds += omp_get_wtime() - start - waited;
       thread_clock_[t].work += static_cast<double>(pp_start_[e] - pp_start_[b] + (e - b));
     }
     if (nt > 1) {
 #pragma omp barrier
-      // The waiting particles of all threads, shared out evenly: thread 0 has none of its own, and every contact is
-      // done now, so any thread may sum any of them.
-      std::size_t all = 0;
-      for (std::size_t u = 0; u < nt; ++u) all += deferred_[u].size();
-      std::size_t k0 = all * t / nt, k1 = all * (t + 1) / nt;
-      for (std::size_t u = 0; u < nt && k0 < k1; ++u) {
-        const std::size_t m = deferred_[u].size();
-        if (k0 < m) {
-          const std::size_t stop = std::min(k1, m);
-          for (std::size_t k = k0; k < stop; ++k) sum_particle(deferred_[u][k], kick);
+      // Every contact is done now: the particles that waited for an earlier thread's contacts, each by its own thread
+      // (the stores of the kick ahead of time: another core has just read these particles).
+      const std::vector<LeadingSum>& lead = leading_[t];
+      for (std::size_t q = 0; q < lead.size(); ++q) {
+        if (q + kPrefetch < lead.size()) {
+          __builtin_prefetch(&P.v[lead[q + kPrefetch].p], 1);
+          __builtin_prefetch(&P.omega[lead[q + kPrefetch].p], 1);
         }
-        k0 = k0 >= m ? k0 - m : 0;
-        k1 = k1 >= m ? k1 - m : 0;
+        const LeadingSum& l = lead[q];
+        v2 = std::max(v2, sum_particle_from(l.p, l.s, l.f, l.t, kick));
       }
+      for (const std::uint32_t p : waiting) v2 = std::max(v2, sum_particle(p, kick));
     }
+    if (straddles) wall_block_sums(block);
+    thread_max_[t] = ThreadMax{d2, v2};
+  }
+  v2max_ = 0.0;
+  for (std::size_t u = 0; u < region_threads; ++u) {
+    v2max_ = std::max(v2max_, thread_max_[u].v2);
+    if (drift) d2max_ = u == 0 ? thread_max_[u].d2 : std::max(d2max_, thread_max_[u].d2);
   }
 
-  // Wall loads, summed serially in contact order.
+  // Wall loads: the blocks' sums (above) added up in block order, so that they do not depend on the thread count.
+  const std::size_t nw = walls.size();
   for (Wall& w : walls) {
     w.force.setZero();
     w.torque.setZero();
@@ -591,14 +677,35 @@ void World::compute_forces(bool kick) {
     w.damping = 0.0;
     w.contacts = 0;
   }
-  for (std::size_t k = 0; k < pw_.size(); ++k) {
+  for (std::size_t m = 0; m < wall_blocks; ++m)
+    for (std::size_t j = 0; j < nw; ++j) {
+      const WallLoad& L = wall_load_[m * nw + j];
+      if (L.contacts == 0) continue;
+      Wall& w = walls[j];
+      w.force -= L.force;
+      w.torque += L.torque;
+      w.stiffness += L.stiffness;
+      w.damping += L.damping;
+      w.contacts += L.contacts;
+    }
+}
+
+void World::wall_block_sums(std::size_t m) {
+  // The loads of the wall contacts of block m, per wall, in contact order. Summed by the thread that computed
+  // (most of) them: the contact data stay in its core's cache, where one sum after the region by one thread would
+  // pull every other thread's wall contacts across.
+  const std::size_t nw = walls.size();
+  WallLoad* L = wall_load_.data() + m * nw;
+  for (std::size_t j = 0; j < nw; ++j) L[j] = WallLoad{};
+  const std::size_t k1 = std::min(pw_.size(), (m + 1) * kWallBlock);
+  for (std::size_t k = m * kWallBlock; k < k1; ++k) {
     if (pw_.active[k] != 1) continue;
-    Wall& w = walls[pw_.j[k]];
-    w.force -= pw_.force[k];
-    w.torque += pw_.torque_j[k];
-    w.stiffness += pw_.stiffness[k];
-    w.damping += pw_.damping[k];
-    ++w.contacts;
+    WallLoad& l = L[pw_.j[k]];
+    l.force += pw_.force[k];
+    l.torque += pw_.torque_j[k];
+    l.stiffness += pw_.stiffness[k];
+    l.damping += pw_.damping[k];
+    ++l.contacts;
   }
 }
 
@@ -612,10 +719,7 @@ double World::kick_drift() {
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    const double start = omp_get_wtime();
     d2max = kick_drift_range(particles, x_ref_.data(), thread_split(t, nt), thread_split(t + 1, nt), 0.5 * dt_, dt_);
-    // Timed for balance_threads() with the force phase, whose split it shares: the shares even out the two together.
-    if (thread_clock_.size() == nt && split_.size() == nt + 1) thread_clock_[t].seconds += omp_get_wtime() - start;
   }
   return d2max;
 }
@@ -640,17 +744,23 @@ void World::update_servos() {
 }
 
 void World::step() {
-  // Velocity Verlet: half kick and drift in one pass, forces at the new positions, the second half kick fused with
-  // the force sums.
-  const double d2max = kick_drift();
+  // Velocity Verlet: half kick and drift, forces at the new positions, the second half kick fused with the force
+  // sums. Whether the lists last is decided before the drift, from bounds kept by the last step, so that the drift
+  // can run in the force phase's parallel region, each thread waiting only for the drift of the particles its
+  // contacts read; a step that rebuilds drifts first and on its own.
   for (Wall& w : walls)
     for (MotionComponent& m : w.motion.components)
       if (m.kind == MotionComponent::Kind::Servo) m.servo_offset += m.servo_velocity * dt_;
   time_ += dt_;
   ++steps_;
   for (Wall& w : walls) w.update_pose(time_);
-  if (needs_rebuild(d2max)) rebuild_lists();
-  compute_forces(true);
+  if (needs_rebuild(std::sqrt(d2max_) + dt_ * std::sqrt(v2max_))) {
+    kick_drift();
+    rebuild_lists();
+    compute_forces(true, false);
+  } else {
+    compute_forces(true, true);
+  }
   update_servos();
 }
 
