@@ -143,10 +143,10 @@ TEST(Neighbor, ThreadSlotsKeepTheSerialOrder) {
 }
 
 TEST(Neighbor, ListsAreRebuiltBeforeAnyParticleMovesHalfTheSkin) {
-  // The step decides whether the lists last before its drift, from bounds the last step kept (World::step): no
-  // particle may then have moved more than half the skin from where it was at the last rebuild. A pour at 0.3 m/s
-  // with a fixed skin of 20 um rebuilds every few steps; the reference positions are taken, by id, after each step
-  // that rebuilt (nothing moves a particle after the rebuild within a step).
+  // No particle may move more than half the skin from where it was at the last rebuild before the lists are
+  // rebuilt (World::needs_rebuild), else a pair closing in from outside the lists would be missed. A pour at
+  // 0.3 m/s with a fixed skin of 20 um rebuilds every few steps; the reference positions are taken, by id, after
+  // each step that rebuilt (nothing moves a particle after the rebuild within a step).
   const RestoreThreadCount restore;
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);

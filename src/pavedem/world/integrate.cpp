@@ -1,7 +1,6 @@
 #include "pavedem/world/integrate.hpp"
 
 #include <cmath>
-#include <cstdint>
 
 #include "pavedem/core/simd.hpp"
 
@@ -59,41 +58,7 @@ PAVEDEM_CLONES double kick_drift_simd(double* __restrict X, double* __restrict V
   return d2max;
 }
 
-PAVEDEM_CLONES double next_speed2_simd(const double* __restrict V, const double* __restrict F,
-                                       const double* __restrict M, const std::uint32_t* __restrict first_i,
-                                       std::uint32_t from, std::size_t begin, std::size_t end, double h) {
-  double v2max = 0.0;
-#pragma omp simd reduction(max : v2max)
-  for (std::size_t p = begin; p < end; ++p) {
-    const double v2 = (first_i == nullptr || first_i[p] >= from) ? next_speed2(V, F, M, p, h) : 0.0;
-    v2max = v2 > v2max ? v2 : v2max;
-  }
-  return v2max;
-}
-
-PAVEDEM_CLONES double displacement2_simd(const double* __restrict X, const double* __restrict XR, std::size_t n) {
-  double d2max = 0.0;
-#pragma omp simd reduction(max : d2max)
-  for (std::size_t p = 0; p < n; ++p) {
-    const double ex = X[3 * p] - XR[3 * p], ey = X[3 * p + 1] - XR[3 * p + 1], ez = X[3 * p + 2] - XR[3 * p + 2];
-    const double d2 = ex * ex + ey * ey + ez * ez;
-    d2max = d2 > d2max ? d2 : d2max;
-  }
-  return d2max;
-}
-
 }  // namespace
-
-double next_speed2_max(const Particles& P, std::size_t begin, std::size_t end, double h,
-                       const std::uint32_t* first_i, std::uint32_t from) {
-  if (begin >= end) return 0.0;
-  return next_speed2_simd(P.v[0].data(), P.force[0].data(), P.mass.data(), first_i, from, begin, end, h);
-}
-
-double displacement2_max(const Particles& P, const Vec3* x_ref) {
-  if (P.size() == 0) return 0.0;
-  return displacement2_simd(P.x[0].data(), x_ref[0].data(), P.size());
-}
 
 double kick_drift_range(Particles& P, const Vec3* x_ref, std::size_t begin, std::size_t end, double h, double dt) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double) && sizeof(Quat) == 4 * sizeof(double));

@@ -5,7 +5,6 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -263,7 +262,6 @@ void World::rebuild_lists() {
                           (c & 4) ? bmax.z() : bmin.z());
         wall_extent_ = std::max(wall_extent_, (corner - w.point).norm() + rmax + 4.0 * skin_);
       }
-  d2max_ = 0.0;  // x_ref_ is x now
   ++rebuilds_;
 }
 
@@ -321,7 +319,8 @@ void World::build_adjacency() {
   split_.clear();                              // the thread split follows the new lists (balance_threads)
 }
 
-bool World::needs_rebuild(double dp) const {
+bool World::needs_rebuild(double d2max) const {
+  const double dp = std::sqrt(d2max);
   if (2.0 * dp > skin_) return true;
   double dw = 0.0;
   for (std::size_t w = 0; w < walls.size(); ++w) {
@@ -382,11 +381,11 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
   }
 }
 
-[[gnu::always_inline]] inline double World::sum_particle(std::size_t p, bool kick) {
-  return sum_particle_from(p, adj_start_[p], particles.mass[p] * weight_g_, Vec3::Zero(), kick);
+[[gnu::always_inline]] inline void World::sum_particle(std::size_t p, bool kick) {
+  sum_particle_from(p, adj_start_[p], particles.mass[p] * weight_g_, Vec3::Zero(), kick);
 }
 
-[[gnu::always_inline]] inline double World::sum_particle_from(std::size_t p, std::uint32_t s0, Vec3 f, Vec3 t,
+[[gnu::always_inline]] inline void World::sum_particle_from(std::size_t p, std::uint32_t s0, Vec3 f, Vec3 t,
                                                             bool kick) {
   // Per-particle sums in a fixed order (contact order), so the result is the same for any thread count. A contact
   // that carries no load has zero force and torque (PairBatch), so every contact is added without a test: a branch
@@ -425,15 +424,14 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
   }
   P.force[p] = f;
   P.torque[p] = t;
-  const double h = 0.5 * dt_;
   if (kick) {
     // The second half kick of the step, fused with the sums to save a pass over the particles.
+    const double h = 0.5 * dt_;
     P.v[p] += (h / P.mass[p]) * f;
     // Spheres: isotropic inertia, so d(omega)/dt = T / I in the world frame. Clumps will integrate the Euler
     // equations in the body frame here (their inertia is not isotropic).
     P.omega[p] += (h / P.inertia[p].x()) * t;
   }
-  return next_speed2(P.v[0].data(), P.force[0].data(), P.mass.data(), p, h);
 }
 
 namespace {
@@ -522,7 +520,7 @@ void World::balance_threads() {
   }
 }
 
-void World::compute_forces(bool kick, bool drift) {
+void World::compute_forces(bool kick) {
   Particles& P = particles;
   const std::size_t n = P.size();
   weight_g_ = settings.gravity / settings.density_scaling;  // exactly settings.gravity without scaling
@@ -535,23 +533,19 @@ void World::compute_forces(bool kick, bool drift) {
 
   // One pass in chunks of particles, in one parallel region. Every thread takes one contiguous range of particles,
   // about the same number of contacts for each (thread_split(); the contacts are sorted by i: a particle range is a
-  // contact range). With `drift` it first drifts its range (the step's first half kick and drift), computes its wall
-  // contacts, which read only its own particles, and waits for the later threads' drift: its contacts (i, j) with j
-  // beyond its range read their particles. No thread waits for an earlier one, so there is no barrier here, and a
-  // thread slower at drifting than another evens out over the whole region (balance_threads).
-  // For each chunk of its range it computes the contacts (i, j) with i in the chunk (and the chunk's wall contacts,
-  // unless done first), and then sums the chunk's particles, while their contacts are still in the cache: a
-  // particle p's contacts are (i, p) with i <= p and (p, j), so once the chunk holding p is done, all of them are.
-  // Only a particle with a contact (i, p) whose i lies in an earlier thread's range (kept per particle in first_i_)
-  // must wait for that thread: it is summed after the one barrier by its own thread. When all those i lie in the
-  // thread just before (the usual case: the ranges follow the Morton order), that thread sums those leading
-  // contacts before the barrier, and the particle's own thread goes on from there (leading_), so each thread reads
-  // its own contacts and writes its own particles, where sharing the waiting particles out pulled contacts and
-  // particle state from one core's cache to the other's and back at the next drift. Each contact and each sum does
-  // the same arithmetic in the same order as in any other split, so the result depends neither on the thread count
-  // nor on the split (balance_threads() moves it by timings). The sum also kicks the particle, which is safe: later
-  // chunks, and other threads before the barrier, read only particles not yet summed. Each sum returns the speed the
-  // particle's next drift gives it; their largest (v2max_) bounds the next step's displacement for its rebuild test.
+  // contact range).
+  // For each chunk of its range it computes the contacts (i, j) with i in the chunk and the chunk's wall contacts,
+  // and then sums the chunk's particles, while their contacts are still in the cache: a particle p's contacts are
+  // (i, p) with i <= p and (p, j), so once the chunk holding p is done, all of them are. Only a particle with a
+  // contact (i, p) whose i lies in an earlier thread's range (kept per particle in first_i_) must wait for that
+  // thread: it is summed after the one barrier by its own thread. When all those i lie in the thread just before
+  // (the usual case: the ranges follow the Morton order), that thread sums those leading contacts before the
+  // barrier, and the particle's own thread goes on from there (leading_), so each thread reads its own contacts
+  // and writes its own particles, where sharing the waiting particles out pulled contacts and particle state from
+  // one core's cache to the other's and back at the next drift. Each
+  // contact and each sum does the same arithmetic in the same order as in any other split, so the result depends
+  // neither on the thread count nor on the split (balance_threads() moves it by timings). The sum also kicks the
+  // particle, which is safe: later chunks, and other threads before the barrier, read only particles not yet summed.
   constexpr std::size_t kChunk = 1024;
   balance_threads();
   if (deferred_.size() < static_cast<std::size_t>(omp_get_max_threads())) {
@@ -560,46 +554,22 @@ void World::compute_forces(bool kick, bool drift) {
   }
   const std::size_t wall_blocks = (pw_.size() + kWallBlock - 1) / kWallBlock;
   if (wall_load_.size() < wall_blocks * walls.size()) wall_load_.resize(wall_blocks * walls.size());
-  const std::size_t max_threads = static_cast<std::size_t>(omp_get_max_threads());
-  if (thread_max_.size() < max_threads) thread_max_.resize(max_threads);
-  if (drift_done_.size() < 8 * max_threads) drift_done_.resize(8 * max_threads, 0);
-  constexpr std::size_t kPrefetch = 16;
-  std::size_t region_threads = 1;
 #pragma omp parallel if (n > kParallelMin)
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    if (t == 0) region_threads = nt;
     const std::size_t b = thread_split(t, nt), e = thread_split(t + 1, nt);
     const double start = omp_get_wtime();
-    double waited = 0.0, d2 = 0.0, v2 = 0.0;
-    const double h = 0.5 * dt_;
-    // The drift, when this step's: each thread its own range. Its contacts then read the later threads' particles
-    // too, so it waits for their drift (not for the earlier threads': no contact of its own reads their particles),
-    // doing first what needs only its own particles, the wall contacts.
-    const bool walls_first = drift && t + 1 < nt;
-    if (drift) {
-      d2 = kick_drift_range(P, x_ref_.data(), b, e, h, dt_);
-      if (nt > 1) std::atomic_ref<std::uint64_t>(drift_done_[8 * t]).store(steps_, std::memory_order_release);
-      if (walls_first) {
-        wall_range(wall_start_[b], wall_start_[e]);
-        const double w0 = omp_get_wtime();
-        for (std::size_t u = t + 1; u < nt; ++u)
-          while (std::atomic_ref<std::uint64_t>(drift_done_[8 * u]).load(std::memory_order_acquire) != steps_)
-            __builtin_ia32_pause();
-        waited = omp_get_wtime() - w0;
-      }
-    }
     const std::size_t b_prev = t > 0 ? thread_split(t - 1, nt) : 0;
     std::vector<std::uint32_t>& waiting = deferred_[t];
     waiting.clear();
     for (std::size_t p0 = b; p0 < e; p0 += kChunk) {
       const std::size_t p1 = std::min(e, p0 + kChunk);
       pair_range(batch, pp_start_[p0], pp_start_[p1]);
-      if (!walls_first) wall_range(wall_start_[p0], wall_start_[p1]);
+      wall_range(wall_start_[p0], wall_start_[p1]);
       for (std::size_t p = p0; p < p1; ++p) {
         const std::uint32_t fi = first_i_[p];
-        if (fi >= b) v2 = std::max(v2, sum_particle(p, kick));
+        if (fi >= b) sum_particle(p, kick);
         else if (fi < b_prev) waiting.push_back(static_cast<std::uint32_t>(p));
         // else: thread t - 1 sums its leading entries (below), and this thread the rest after the barrier.
       }
@@ -641,31 +611,25 @@ void World::compute_forces(bool kick, bool drift) {
       wall_block_sums(block);
     const bool straddles = block * kWallBlock < w1;
     if (thread_clock_.size() == nt && split_.size() == nt + 1) {  // timings for balance_threads(), never results
-      thread_clock_[t].seconds += omp_get_wtime() - start - waited;
+      thread_clock_[t].seconds += omp_get_wtime() - start;
       thread_clock_[t].work += static_cast<double>(pp_start_[e] - pp_start_[b] + (e - b));
     }
     if (nt > 1) {
 #pragma omp barrier
-      // Every contact is done now: the particles that waited for an earlier thread's contacts, each by its own thread
-      // (the stores of the kick ahead of time: another core has just read these particles).
+      // Every contact is done now: the particles that waited for an earlier thread's contacts, each by its own thread.
+      // (The stores of their kick are prefetched ahead: another core has just read these particles.)
+      constexpr std::size_t kPrefetch = 16;
       const std::vector<LeadingSum>& lead = leading_[t];
       for (std::size_t q = 0; q < lead.size(); ++q) {
         if (q + kPrefetch < lead.size()) {
           __builtin_prefetch(&P.v[lead[q + kPrefetch].p], 1);
           __builtin_prefetch(&P.omega[lead[q + kPrefetch].p], 1);
         }
-        const LeadingSum& l = lead[q];
-        v2 = std::max(v2, sum_particle_from(l.p, l.s, l.f, l.t, kick));
+        sum_particle_from(lead[q].p, lead[q].s, lead[q].f, lead[q].t, kick);
       }
-      for (const std::uint32_t p : waiting) v2 = std::max(v2, sum_particle(p, kick));
+      for (const std::uint32_t p : waiting) sum_particle(p, kick);
     }
     if (straddles) wall_block_sums(block);
-    thread_max_[t] = ThreadMax{d2, v2};
-  }
-  v2max_ = 0.0;
-  for (std::size_t u = 0; u < region_threads; ++u) {
-    v2max_ = std::max(v2max_, thread_max_[u].v2);
-    if (drift) d2max_ = u == 0 ? thread_max_[u].d2 : std::max(d2max_, thread_max_[u].d2);
   }
 
   // Wall loads: the blocks' sums (above) added up in block order, so that they do not depend on the thread count.
@@ -719,6 +683,8 @@ double World::kick_drift() {
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    // Not timed for balance_threads(): the drift ends at its own barrier, so evening out the two phases' sum would
+    // leave each imbalanced; the force phase weighs ten times more.
     d2max = kick_drift_range(particles, x_ref_.data(), thread_split(t, nt), thread_split(t + 1, nt), 0.5 * dt_, dt_);
   }
   return d2max;
@@ -744,23 +710,17 @@ void World::update_servos() {
 }
 
 void World::step() {
-  // Velocity Verlet: half kick and drift, forces at the new positions, the second half kick fused with the force
-  // sums. Whether the lists last is decided before the drift, from bounds kept by the last step, so that the drift
-  // can run in the force phase's parallel region, each thread waiting only for the drift of the particles its
-  // contacts read; a step that rebuilds drifts first and on its own.
+  // Velocity Verlet: half kick and drift in one pass, forces at the new positions, the second half kick fused with
+  // the force sums.
+  const double d2max = kick_drift();
   for (Wall& w : walls)
     for (MotionComponent& m : w.motion.components)
       if (m.kind == MotionComponent::Kind::Servo) m.servo_offset += m.servo_velocity * dt_;
   time_ += dt_;
   ++steps_;
   for (Wall& w : walls) w.update_pose(time_);
-  if (needs_rebuild(std::sqrt(d2max_) + dt_ * std::sqrt(v2max_))) {
-    kick_drift();
-    rebuild_lists();
-    compute_forces(true, false);
-  } else {
-    compute_forces(true, true);
-  }
+  if (needs_rebuild(d2max)) rebuild_lists();
+  compute_forces(true);
   update_servos();
 }
 

@@ -120,11 +120,10 @@ class World {
   void rebuild_lists();
   /// Automatic skin: weighs what the candidates out of touch cost per step against what rebuilding costs per step.
   void adapt_skin();
-  /// Whether the lists must be rebuilt, given a bound on the particles' displacement since the last rebuild (m).
-  bool needs_rebuild(double displacement) const;
-  /// Contact forces and per-particle sums; with `kick` the sums also apply the second half kick of the step, with
-  /// `drift` each thread first gives its particles the first half kick and drift of the step (kick_drift()).
-  void compute_forces(bool kick, bool drift = false);
+  /// Whether the lists must be rebuilt, given the largest squared particle displacement since the last rebuild.
+  bool needs_rebuild(double d2max) const;
+  /// Contact forces and per-particle sums; with `kick` the sums also apply the second half kick of the step.
+  void compute_forces(bool kick);
   /// First particle of thread s of nt in the step's parallel loops (s = nt: the particle count): the cached split
   /// of balance_threads() when it was made for nt threads, else an even split by contacts and particles.
   std::size_t thread_split(std::size_t s, std::size_t nt) const;
@@ -138,10 +137,9 @@ class World {
   /// The wall contacts [k0, k1).
   void wall_range(std::size_t k0, std::size_t k1);
   /// Particle p's force and torque from its contacts, gravity and damping; with `kick` also its second half kick.
-  /// Returns the squared speed the next drift gives it (next_speed2), for the next step's rebuild test.
-  double sum_particle(std::size_t p, bool kick);
+  void sum_particle(std::size_t p, bool kick);
   /// sum_particle from adjacency entry s on, with f and t the sums of the entries before it.
-  double sum_particle_from(std::size_t p, std::uint32_t s, Vec3 f, Vec3 t, bool kick);
+  void sum_particle_from(std::size_t p, std::uint32_t s, Vec3 f, Vec3 t, bool kick);
   /// First half kick and drift of the step; returns the largest squared displacement since the last rebuild.
   double kick_drift();
   void update_servos();
@@ -167,7 +165,7 @@ class World {
   std::vector<std::uint32_t> first_i_;     // per particle, the smallest i of its contacts (i, p), or p itself
   // Thread balance (balance_threads): cumulative work shares (nt + 1, from 0 to 1), the split they give (nt + 1
   // particles, empty when stale), and per thread the seconds and work units (contacts as i plus particles) of its
-  // kick-drift and force phases since the last rebalance, one cache line each.
+  // force phase since the last rebalance, one cache line each.
   struct alignas(64) ThreadClock {
     double seconds = 0.0, work = 0.0;
   };
@@ -193,17 +191,6 @@ class World {
   std::vector<double> thread_share_;
   std::vector<std::size_t> split_;
   std::vector<ThreadClock> thread_clock_;
-  // Per thread: the largest squared displacement since the last rebuild and next speed (next_speed2) of its
-  // particles in the step; and the step whose drift it has finished (drift_done_, every 8th element, read and written
-  // through std::atomic_ref: a thread waits only for the later threads' drift, whose particles its contacts read).
-  struct alignas(64) ThreadMax {
-    double d2 = 0.0, v2 = 0.0;
-  };
-  std::vector<ThreadMax> thread_max_;
-  std::vector<std::uint64_t> drift_done_;
-  // Bounds for the next step's rebuild test, made before its drift: the largest squared displacement since the
-  // last rebuild, and the largest squared speed the next drift gives (next_speed2).
-  double d2max_ = 0.0, v2max_ = 0.0;
   std::uint64_t last_balance_step_ = 0;
   bool shares_pinned_ = false;
   // State at the last rebuild, to decide the next one.

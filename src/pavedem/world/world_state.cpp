@@ -2,7 +2,6 @@
 #include <fmt/format.h>
 
 #include "pavedem/world/world.hpp"
-#include "pavedem/world/integrate.hpp"
 
 namespace pavedem {
 
@@ -176,9 +175,6 @@ void World::restore_state(BinaryReader& in) {
   restore_contacts(in, pp_, m, m, nlaws);
   restore_contacts(in, pw_, m, walls.size(), nlaws);
   build_adjacency();
-  // The next step's rebuild bounds, as the step before the checkpoint left them: they derive from the state.
-  d2max_ = displacement2_max(particles, x_ref_.data());
-  v2max_ = next_speed2_max(particles, 0, particles.size(), 0.5 * dt_);
 }
 
 }  // namespace pavedem
