@@ -385,17 +385,15 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
   sum_particle_from(p, adj_start_[p], particles.mass[p] * weight_g_, Vec3::Zero(), kick);
 }
 
-[[gnu::always_inline]] inline void World::sum_particle_from(std::size_t p, std::uint32_t s0, Vec3 f, Vec3 t,
-                                                            bool kick) {
+[[gnu::always_inline]] inline void World::add_entries(std::uint32_t s0, std::uint32_t s1, Vec3& f, Vec3& t) const {
   // Per-particle sums in a fixed order (contact order), so the result is the same for any thread count. A contact
   // that carries no load has zero force and torque (PairBatch), so every contact is added without a test: a branch
-  // on the state would be mispredicted often. f starts as the weight: inertial mass / density_scaling x g.
-  Particles& P = particles;
+  // on the state would be mispredicted often.
   const Vec3* __restrict FP = pp_.force.data();
   const Vec3* __restrict TI = pp_.torque_i.data();
   const Vec3* __restrict TJ = pp_.torque_j.data();
   const std::uint32_t* __restrict ADJ = adj_.data();
-  for (std::uint32_t s = s0; s < adj_start_[p + 1]; ++s) {
+  for (std::uint32_t s = s0; s < s1; ++s) {
     // Without branches (i or j is a coin toss for the predictor): the sign and the torque array are selected.
     // f + (-1 F) is exactly f - F.
     const std::uint32_t e = ADJ[s];
@@ -405,6 +403,13 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
     f += sign * FP[k];
     t += tq[k];
   }
+}
+
+[[gnu::always_inline]] inline void World::sum_particle_from(std::size_t p, std::uint32_t s0, Vec3 f, Vec3 t,
+                                                            bool kick) {
+  // f starts as the weight: inertial mass / density_scaling x g.
+  Particles& P = particles;
+  add_entries(s0, adj_start_[p + 1], f, t);
   for (std::uint32_t k = wall_start_[p]; k < wall_start_[p + 1]; ++k) {
     if (pw_.active[k] != 1) continue;
     f += pw_.force[k];
@@ -580,26 +585,17 @@ void World::compute_forces(bool kick) {
       // reads the other's contacts and particles piecemeal.
       std::vector<LeadingSum>& out = leading_[t + 1];
       out.clear();
-      const Vec3* __restrict FP = pp_.force.data();
-      const Vec3* __restrict TJ = pp_.torque_j.data();
       const std::uint32_t* __restrict ADJ = adj_.data();
       const std::uint32_t* __restrict PI = pp_.i.data();
       const std::size_t e_next = thread_split(t + 2, nt);
       for (std::size_t p = e; p < e_next; ++p) {
         const std::uint32_t fi = first_i_[p];
         if (fi < b || fi >= e) continue;
-        // The same operations as sum_particle_from() on its first entries: each is (i, p), sign -1, torque_j.
-        Vec3 f = P.mass[p] * weight_g_;
-        Vec3 tq = Vec3::Zero();
+        // Its entries as j come first, by i: the leading ones end at the first i of this thread's successor.
         std::uint32_t s = adj_start_[p];
-        for (; s < adj_start_[p + 1]; ++s) {
-          const std::uint32_t en = ADJ[s];
-          const std::size_t k = en >> 1;
-          if (!(en & 1u) || PI[k] >= e) break;
-          const double sign = 1.0 - 2.0 * static_cast<double>(en & 1u);
-          f += sign * FP[k];
-          tq += TJ[k];
-        }
+        while (s < adj_start_[p + 1] && (ADJ[s] & 1u) && PI[ADJ[s] >> 1] < e) ++s;
+        Vec3 f = P.mass[p] * weight_g_, tq = Vec3::Zero();
+        add_entries(adj_start_[p], s, f, tq);
         out.push_back(LeadingSum{static_cast<std::uint32_t>(p), s, f, tq});
       }
     }

@@ -140,6 +140,8 @@ class World {
   void sum_particle(std::size_t p, bool kick);
   /// sum_particle from adjacency entry s on, with f and t the sums of the entries before it.
   void sum_particle_from(std::size_t p, std::uint32_t s, Vec3 f, Vec3 t, bool kick);
+  /// Adds the contacts of adjacency entries [s0, s1) to f and t, in order: the one loop of every particle sum.
+  void add_entries(std::uint32_t s0, std::uint32_t s1, Vec3& f, Vec3& t) const;
   /// First half kick and drift of the step; returns the largest squared displacement since the last rebuild.
   double kick_drift();
   void update_servos();
