@@ -42,6 +42,11 @@ int main(int argc, char** argv) {
   resume->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
   resume->add_option("--checkpoint-every", checkpoint_every, "as for run");
   resume->add_option("--sensor-stream", sensor_stream, "as for run: a live stream for a run with [fusion]");
+  std::vector<std::string> resume_sets;
+  resume->add_option("--set", resume_sets,
+                     "change a scene key from here on, e.g. --set interaction[0].restitution=0.8 (the run's own "
+                     "--set values stay; what does not fit the saved state is refused)")
+      ->take_all();
   pavedem::fusion::SyntheticOptions synth;
   std::string synth_in, synth_out;
   bool synth_no_omega = false;
@@ -131,6 +136,7 @@ int main(int argc, char** argv) {
     }
     opt.sensor_stream = sensor_stream;
     if (resume->parsed()) {
+      opt.resume_overrides = resume_sets;
       report(pavedem::io::resume_run(run_dir, opt), run_dir);
       analyze_run(run_dir);
       return 0;

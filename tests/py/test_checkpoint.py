@@ -4,6 +4,7 @@
 Run by CTest with Debian's /usr/bin/python3. Environment: PAVEDEM = the built binary. Ends with "N passed, M failed".
 """
 import filecmp
+import json
 import os
 import signal
 import struct
@@ -149,6 +150,34 @@ def test_killed_run_resumes_from_its_last_periodic_checkpoint_without_duplicate_
     r = run("resume", out)
     assert r.returncode == 0, r.stderr
     assert_same(ref, out)
+
+
+def test_resume_with_set_goes_on_with_the_new_values_and_says_so():
+    # A run stopped at 0.06 s with a checkpoint at 0.05 s, resumed twice: with the duration put back (the files
+    # equal an uninterrupted run's), and with the friction changed as well (the run goes on with it, and
+    # scene_used.toml and summary.json say from when).
+    ref = reference()
+    short = os.path.join(TMP, "short")
+    r = run("run", scene_file(), "--out", short, "--set", "simulation.duration=0.06", "--checkpoint-every", "0.05")
+    assert r.returncode == 0, r.stderr
+    same, other = os.path.join(TMP, "resumed_same"), os.path.join(TMP, "resumed_other")
+    for d in (same, other):
+        subprocess.run(["cp", "-r", short, d], check=True)
+    r = run("resume", same, "--set", "simulation.duration=0.12")
+    assert r.returncode == 0, r.stderr
+    assert_same(ref, same)
+    r = run("resume", other, "--set", "simulation.duration=0.12", "--set", "interaction[0].friction=0.1")
+    assert r.returncode == 0, r.stderr
+    assert not filecmp.cmp(os.path.join(ref, "particles.csv"), os.path.join(other, "particles.csv"), shallow=False)
+    with open(os.path.join(other, "summary.json")) as f:
+        summary = json.load(f)
+    assert summary["resumed"] and summary["resumed_with"] == ["simulation.duration=0.12", "interaction[0].friction=0.1"]
+    with open(os.path.join(other, "scene_used.toml")) as f:
+        head = f.read().splitlines()[:5]
+    assert head[1] == "# with --set simulation.duration=0.06", head
+    assert head[2].startswith("# resumed at t = 0.05") and head[3].endswith("with --set interaction[0].friction=0.1"), head
+    r = run("resume", other, "--set", "interaction[0].frictoin=0.1")
+    assert r.returncode == 2 and "frictoin" in r.stderr and "friction" in r.stderr, (r.returncode, r.stderr)
 
 
 def test_wall_clock_checkpoint_interval_is_accepted():

@@ -386,6 +386,7 @@ RunSummary run_loop(Scene& scene, const RunOptions& options, RunState st, bool r
   j["threads"] = omp_get_max_threads();
   j["seed"] = scene.seed;
   j["resumed"] = resumed;
+  if (!options.resume_overrides.empty()) j["resumed_with"] = options.resume_overrides;
   j["neighbor_rebuilds"] = world.rebuilds();
   j["skin"] = world.skin();
   j["contacts_final"] = world.active_contacts();
@@ -459,7 +460,9 @@ RunSummary resume_run(const std::string& run_dir, RunOptions options) {
   check_folder(run_dir);
   const std::string path = run_dir + "/" + kCheckpointFile;
   LoadedCheckpoint c = read_checkpoint(path);
-  Scene scene = load_scene(c.scene_path, c.overrides, &c.scene_text);
+  std::vector<std::string> overrides = c.overrides;
+  overrides.insert(overrides.end(), options.resume_overrides.begin(), options.resume_overrides.end());
+  Scene scene = load_scene(c.scene_path, overrides, &c.scene_text);
   BinaryReader r(c.payload.data() + c.world_offset, c.payload.size() - c.world_offset);
   try {
     scene.world.restore_state(r);
@@ -473,7 +476,26 @@ RunSummary resume_run(const std::string& run_dir, RunOptions options) {
     throw InputError(fmt::format("{}: {}", path, e.what()));
   }
   if (scene.world.dt() != scene.dt)
-    throw InputError(fmt::format("{}: the time step differs from the scene's; the scene changed", path));
+    throw InputError(fmt::format("{}: the time step differs from the scene's; the scene changed{}", path,
+                                 options.resume_overrides.empty() ? "" : " (or a --set changed it: give dt)"));
+  if (!options.resume_overrides.empty()) {
+    // The run goes on with other inputs from here: said in the scene copy beside the outputs (and in summary.json).
+    const std::string copy = run_dir + "/" + kSceneCopyFile;
+    std::string note;
+    for (const std::string& o : options.resume_overrides)
+      note += fmt::format("# resumed at t = {:.9g} s (step {}) with --set {}\n", scene.world.time(),
+                          scene.world.steps(), o);
+    std::string text;
+    if (std::ifstream in(copy); in) text.assign(std::istreambuf_iterator<char>(in), {});
+    // After the header that run_scene() wrote (and the notes of earlier resumes), before the scene's own text.
+    std::size_t at = 0;
+    for (const char* head : {"# The scene of this run", "# with --set ", "# resumed at "})
+      while (text.compare(at, std::strlen(head), head) == 0) {
+        const std::size_t eol = text.find('\n', at);
+        at = eol == std::string::npos ? text.size() : eol + 1;
+      }
+    write_atomic(copy, text.substr(0, at) + note + text.substr(at));
+  }
   return run_loop(scene, options, c.state, true);
 }
 

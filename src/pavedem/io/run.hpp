@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "pavedem/io/scene.hpp"
 
@@ -14,6 +15,9 @@ struct RunOptions {
   double checkpoint_wall = 0.0;   ///< ... or every this many wall-clock seconds (0 = never)
   bool handle_signals = true;     ///< SIGINT/SIGTERM write a checkpoint and stop (InterruptedError)
   std::string sensor_stream;      ///< resume: the live sensor stream to fuse from (--sensor-stream), if any
+  /// resume: --set overrides for the rest of the run, on top of the run's own (a contact law's parameters, the
+  /// duration, the output intervals; what would not fit the saved state is refused as bad input).
+  std::vector<std::string> resume_overrides;
 };
 
 /// Parses a --checkpoint-every value: "0.05" or "0.05s" (simulated seconds) or "10min" (wall-clock minutes).
