@@ -476,8 +476,11 @@ RunSummary resume_run(const std::string& run_dir, RunOptions options) {
     throw InputError(fmt::format("{}: {}", path, e.what()));
   }
   if (scene.world.dt() != scene.dt)
-    throw InputError(fmt::format("{}: the time step differs from the scene's; the scene changed{}", path,
-                                 options.resume_overrides.empty() ? "" : " (or a --set changed it: give dt)"));
+    throw InputError(fmt::format(
+        "{}: the time step differs from the scene's; the scene changed{}", path,
+        options.resume_overrides.empty()
+            ? ""
+            : fmt::format(", or a --set changed it (add --set simulation.dt={:.17g}, the run's)", scene.world.dt())));
   if (!options.resume_overrides.empty()) {
     // The run goes on with other inputs from here: said in the scene copy beside the outputs (and in summary.json).
     const std::string copy = run_dir + "/" + kSceneCopyFile;
