@@ -436,6 +436,14 @@ void check_space(const Scene& scene, const RunOptions& options) {
                                  options.out_dir, free_bytes / 1e6, need / 1e6, csv / 1e6, vtk / 1e6, ckpt / 1e6));
 }
 
+namespace {
+// The header of scene_used.toml: what run_scene() writes above the scene's text, and what resume_run() adds below
+// it. resume_run() finds its end by these line prefixes.
+constexpr const char* kCopyScene = "# The scene of this run: ";
+constexpr const char* kCopyOverride = "# with --set ";
+constexpr const char* kCopyResumed = "# resumed at ";
+}  // namespace
+
 RunSummary run_scene(Scene& scene, const RunOptions& options) {
   check_folder(options.out_dir);
   check_space(scene, options);
@@ -445,8 +453,8 @@ RunSummary run_scene(Scene& scene, const RunOptions& options) {
   {
     const fs::path copy = fs::path(options.out_dir) / kSceneCopyFile;
     if (!(fs::exists(copy) && fs::exists(scene.file) && fs::equivalent(copy, scene.file, ec))) {
-      std::string head = fmt::format("# The scene of this run: {}\n", scene.file);
-      for (const std::string& o : scene.overrides) head += fmt::format("# with --set {}\n", o);
+      std::string head = fmt::format("{}{}\n", kCopyScene, scene.file);
+      for (const std::string& o : scene.overrides) head += fmt::format("{}{}\n", kCopyOverride, o);
       write_atomic(copy.string(), head + scene.text);
     }
   }
@@ -486,13 +494,13 @@ RunSummary resume_run(const std::string& run_dir, RunOptions options) {
     const std::string copy = run_dir + "/" + kSceneCopyFile;
     std::string note;
     for (const std::string& o : options.resume_overrides)
-      note += fmt::format("# resumed at t = {:.9g} s (step {}) with --set {}\n", scene.world.time(),
+      note += fmt::format("{}t = {:.9g} s (step {}) with --set {}\n", kCopyResumed, scene.world.time(),
                           scene.world.steps(), o);
     std::string text;
     if (std::ifstream in(copy); in) text.assign(std::istreambuf_iterator<char>(in), {});
     // After the header that run_scene() wrote (and the notes of earlier resumes), before the scene's own text.
     std::size_t at = 0;
-    for (const char* head : {"# The scene of this run", "# with --set ", "# resumed at "})
+    for (const char* head : {kCopyScene, kCopyOverride, kCopyResumed})
       while (text.compare(at, std::strlen(head), head) == 0) {
         const std::size_t eol = text.find('\n', at);
         at = eol == std::string::npos ? text.size() : eol + 1;
