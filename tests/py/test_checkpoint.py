@@ -172,10 +172,33 @@ def test_resume_with_set_goes_on_with_the_new_values_and_says_so():
     with open(os.path.join(other, "summary.json")) as f:
         summary = json.load(f)
     assert summary["resumed"] and summary["resumed_with"] == ["simulation.duration=0.12", "interaction[0].friction=0.1"]
+    (first,) = summary["resumes"]
+    assert abs(first["time_s"] - 0.05) < 1e-6 and first["step"] > 0, first
+    assert first["set"] == ["simulation.duration=0.12", "interaction[0].friction=0.1"], first
     with open(os.path.join(other, "scene_used.toml")) as f:
         head = f.read().splitlines()[:5]
     assert head[1] == "# with --set simulation.duration=0.06", head
     assert head[2].startswith("# resumed at t = 0.05") and head[3].endswith("with --set interaction[0].friction=0.1"), head
+    # Resumed again from the same checkpoint (the resume above wrote none): the run is redone from 0.05 s, so the
+    # first resume's notes give way to this one's.
+    r = run("resume", other, "--set", "simulation.duration=0.12", "--set", "interaction[0].friction=0.2",
+            "--checkpoint-every", "0.05")
+    assert r.returncode == 0, r.stderr
+    with open(os.path.join(other, "summary.json")) as f:
+        summary = json.load(f)
+    (again,) = summary["resumes"]
+    assert again["step"] == first["step"] and again["set"] == ["simulation.duration=0.12", "interaction[0].friction=0.2"]
+    with open(os.path.join(other, "scene_used.toml")) as f:
+        text = f.read()
+    assert "friction=0.1" not in text and text.count("# resumed at") == 2, text[:400]
+    # And once more, from the checkpoint at 0.1 s that this resume wrote: both resumes are listed, in order.
+    r = run("resume", other, "--set", "interaction[0].friction=0.3")
+    assert r.returncode == 0, r.stderr
+    with open(os.path.join(other, "summary.json")) as f:
+        summary = json.load(f)
+    assert summary["resumed_with"] == ["interaction[0].friction=0.3"], summary
+    assert [e["set"] for e in summary["resumes"]] == [again["set"], ["interaction[0].friction=0.3"]], summary
+    assert abs(summary["resumes"][1]["time_s"] - 0.1) < 1e-3 and summary["resumes"][1]["step"] > again["step"]
     r = run("resume", other, "--set", "interaction[0].frictoin=0.1")
     assert r.returncode == 2 and "frictoin" in r.stderr and "friction" in r.stderr, (r.returncode, r.stderr)
 

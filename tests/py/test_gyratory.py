@@ -196,6 +196,22 @@ def test_stopped_and_resumed_gyratory_run_equals_one_left_alone():
         assert a[k] == b[k], k
 
 
+def test_a_finished_run_resumed_with_more_gyrations_equals_the_longer_run():
+    # Six gyrations with periodic checkpoints, then resumed from the last one with the count raised to the
+    # reference's ten: the files equal those of the ten-gyration run left alone, and summary.json says so.
+    ref = reference()
+    out = os.path.join(TMP, "extended")
+    r = run("run", scene_file(), "--out", out, "--set", "gyratory.gyrations=6", "--checkpoint-every", "0.05")
+    assert r.returncode == 0, r.stderr
+    assert len(rows(os.path.join(out, "gyrations.csv"))) == 7
+    r = run("resume", out, "--set", "gyratory.gyrations=10")
+    assert r.returncode == 0, r.stderr
+    for f in FILES:
+        assert filecmp.cmp(os.path.join(ref, f), os.path.join(out, f), shallow=False), f"{f} differs"
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    assert summary["gyratory"]["gyrations"] == 10 and summary["resumed_with"] == ["gyratory.gyrations=10"]
+
+
 def test_bad_mix_is_refused_with_key_and_reason():
     bad = SCENE.replace("passing_percent = [100, 80, 40, 15, 5]", "passing_percent = [100, 80, 40, 15, 25]")
     path = os.path.join(TMP, "bad.toml")

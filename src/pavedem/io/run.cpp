@@ -387,6 +387,22 @@ RunSummary run_loop(Scene& scene, const RunOptions& options, RunState st, bool r
   j["seed"] = scene.seed;
   j["resumed"] = resumed;
   if (!options.resume_overrides.empty()) j["resumed_with"] = options.resume_overrides;
+  if (!options.resume_notes.empty()) {
+    // Every resume with --set, in order, grouped by where it took up the run: {time_s, step, set: [KEY=VALUE]}.
+    nlohmann::json list = nlohmann::json::array();
+    for (const std::string& note : options.resume_notes) {
+      double t = 0.0;
+      unsigned long long step = 0;
+      int used = 0;
+      if (std::sscanf(note.c_str(), "t = %lf s (step %llu) with --set %n", &t, &step, &used) != 2 || used == 0)
+        continue;
+      const std::string set = note.substr(static_cast<std::size_t>(used));
+      if (list.empty() || list.back()["step"] != step || list.back()["time_s"] != t)
+        list.push_back({{"time_s", t}, {"step", step}, {"set", nlohmann::json::array()}});
+      list.back()["set"].push_back(set);
+    }
+    j["resumes"] = list;
+  }
   j["neighbor_rebuilds"] = world.rebuilds();
   j["skin"] = world.skin();
   j["contacts_final"] = world.active_contacts();
@@ -489,23 +505,44 @@ RunSummary resume_run(const std::string& run_dir, RunOptions options) {
         options.resume_overrides.empty()
             ? ""
             : fmt::format(", or a --set changed it (add --set simulation.dt={:.17g}, the run's)", scene.world.dt())));
-  if (!options.resume_overrides.empty()) {
-    // The run goes on with other inputs from here: said in the scene copy beside the outputs (and in summary.json).
+  {
+    // The scene copy beside the outputs says which inputs the run went on with from where: run_scene()'s header,
+    // then one note per resume --set. A resume from an earlier checkpoint than a note's redoes the run from there,
+    // so notes taken up at or after this checkpoint's step no longer describe the files and are dropped.
     const std::string copy = run_dir + "/" + kSceneCopyFile;
-    std::string note;
-    for (const std::string& o : options.resume_overrides)
-      note += fmt::format("{}t = {:.9g} s (step {}) with --set {}\n", kCopyResumed, scene.world.time(),
-                          scene.world.steps(), o);
     std::string text;
     if (std::ifstream in(copy); in) text.assign(std::istreambuf_iterator<char>(in), {});
-    // After the header that run_scene() wrote (and the notes of earlier resumes), before the scene's own text.
+    std::string head;
     std::size_t at = 0;
-    for (const char* head : {kCopyScene, kCopyOverride, kCopyResumed})
-      while (text.compare(at, std::strlen(head), head) == 0) {
-        const std::size_t eol = text.find('\n', at);
-        at = eol == std::string::npos ? text.size() : eol + 1;
+    bool dropped = false;
+    while (at < text.size()) {
+      const std::size_t eol = text.find('\n', at);
+      const std::size_t next = eol == std::string::npos ? text.size() : eol + 1;
+      const std::string line = text.substr(at, next - at);
+      if (line.rfind(kCopyResumed, 0) == 0) {
+        const std::string note = line.substr(std::strlen(kCopyResumed));
+        double t = 0.0;
+        unsigned long long step = 0;
+        if (std::sscanf(note.c_str(), "t = %lf s (step %llu)", &t, &step) == 2 && step >= scene.world.steps()) {
+          dropped = true;
+        } else {
+          head += line;
+          options.resume_notes.push_back(note.substr(0, note.find('\n')));
+        }
+      } else if (line.rfind(kCopyScene, 0) == 0 || line.rfind(kCopyOverride, 0) == 0) {
+        head += line;
+      } else {
+        break;  // the scene's own text
       }
-    write_atomic(copy, text.substr(0, at) + note + text.substr(at));
+      at = next;
+    }
+    for (const std::string& o : options.resume_overrides) {
+      const std::string note = fmt::format("t = {:.9g} s (step {}) with --set {}", scene.world.time(),
+                                           scene.world.steps(), o);
+      head += fmt::format("{}{}\n", kCopyResumed, note);
+      options.resume_notes.push_back(note);
+    }
+    if (dropped || !options.resume_overrides.empty()) write_atomic(copy, head + text.substr(at));
   }
   return run_loop(scene, options, c.state, true);
 }

@@ -18,6 +18,9 @@ struct RunOptions {
   /// resume: --set overrides for the rest of the run, on top of the run's own (a contact law's parameters, the
   /// duration, the output intervals; what would not fit the saved state is refused as bad input).
   std::vector<std::string> resume_overrides;
+  /// resume: the notes of every resume with --set so far, this one included, as scene_used.toml keeps them
+  /// ("t = 0.05 s (step 25000) with --set KEY=VALUE", one per key), for summary.json's "resumes". Set by resume_run().
+  std::vector<std::string> resume_notes;
 };
 
 /// Parses a --checkpoint-every value: "0.05" or "0.05s" (simulated seconds) or "10min" (wall-clock minutes).
