@@ -564,3 +564,43 @@ TEST(Contacts, VectorHertzKernelMatchesTheScalarTwin) {
   }
   EXPECT_GT(loaded, 500u);
 }
+
+TEST(Integrate, SeriesRotationMatchesTrigonometryUpToItsLimit) {
+  // small_rotation()'s series against Eigen's angle-axis rotation, for angles from 1e-9 rad to its limit of 0.1 rad
+  // about random axes: the same quaternion to a few units in the last place (tolerance 4e-16 per coefficient).
+  // Below 1e-3 rad it is the series to a^4 bit for bit, as the integrator used before the series grew.
+  Rng rng(7);
+  double worst = 0.0;
+  for (int k = 0; k <= 80; ++k) {
+    const double a = 1e-9 * std::pow(1e8, k / 80.0);
+    const Vec3 axis = Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)).normalized();
+    const Vec3 theta = a * axis;
+    const Quat s = small_rotation(theta), t = rotation_from_vector(theta);
+    for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(s.coeffs()[c] - t.coeffs()[c]));
+    if (a < 1e-3) {
+      const double a2 = theta.squaredNorm();
+      const Quat old(1.0 - a2 / 8.0 + a2 * a2 / 384.0, (0.5 - a2 / 48.0 + a2 * a2 / 3840.0) * theta.x(),
+                     (0.5 - a2 / 48.0 + a2 * a2 / 3840.0) * theta.y(), (0.5 - a2 / 48.0 + a2 * a2 / 3840.0) * theta.z());
+      ASSERT_EQ(s.coeffs(), old.coeffs()) << a;
+    }
+  }
+  EXPECT_LT(worst, 4e-16);
+  EXPECT_GT(small_rotation(Vec3(0.2, 0.0, 0.0)).w(), 0.0);  // beyond the limit: trigonometry
+  EXPECT_NEAR(small_rotation(Vec3(0.2, 0.0, 0.0)).w(), std::cos(0.1), 1e-16);
+}
+
+TEST(Integrate, FastSpinnerTurnsByOmegaTimesTime) {
+  // A free sphere spinning at 0.05 rad per step (the old series' limit was 1e-3) about a tilted axis: after 2000
+  // steps its orientation is the rotation by 100 rad about that axis, to 1e-10.
+  World w;
+  w.settings.gravity = Vec3::Zero();
+  add_material(w, "m", 2500, 5e7, 0.25);
+  hertz_everywhere(w, 0.5, 0.5);
+  const Vec3 axis = Vec3(1.0, -2.0, 0.5).normalized();
+  const double dt = 1e-5, per_step = 0.05;
+  w.particles.add_sphere(Vec3::Zero(), 0.002, 2500, 0, Vec3::Zero(), axis * (per_step / dt));
+  w.initialize(dt);
+  for (int s = 0; s < 2000; ++s) w.step();
+  const Quat expect(Eigen::AngleAxisd(std::fmod(2000 * per_step, 4 * kPi), axis));
+  EXPECT_LT(w.particles.q[0].angularDistance(expect), 1e-10);
+}

@@ -30,14 +30,16 @@ PAVEDEM_CLONES double kick_drift_simd(double* __restrict X, double* __restrict V
     const double ex = x - XR[3 * p], ey = y - XR[3 * p + 1], ez = z - XR[3 * p + 2];
     const double d2 = ex * ex + ey * ey + ez * ez;
     d2max = d2 > d2max ? d2 : d2max;
-    // Rotation by theta = dt omega as the quaternion (cos(a/2), sin(a/2)/a theta): below a = 1e-3 rad the series
-    // are exact to double precision; larger angles (rare) are redone exactly after the loop.
+    // Rotation by theta = dt omega as the quaternion (cos(a/2), sin(a/2)/a theta), by the series of
+    // small_rotation() (core/types.hpp), exact to double precision up to a = 0.1 rad; larger angles (never seen in
+    // a step: 10^4 rad/s at dt = 1e-5 s) are redone with trigonometry after the loop.
     const double tx = dt * wx, ty = dt * wy, tz = dt * wz;
     const double a2 = tx * tx + ty * ty + tz * tz;
-    const bool small = a2 <= 1e-6;
+    const bool small = a2 <= kSeriesAngle2;
     a2max = a2 > a2max ? a2 : a2max;
-    const double c = 1.0 - a2 / 8.0 + a2 * a2 / 384.0;
-    const double s = 0.5 - a2 / 48.0 + a2 * a2 / 3840.0;
+    const double a4 = a2 * a2;
+    const double c = 1.0 - a2 / 8.0 + a4 / 384.0 - a4 * a2 / 46080.0 + a4 * a4 / 10321920.0;
+    const double s = 0.5 - a2 / 48.0 + a4 / 3840.0 - a4 * a2 / 645120.0 + a4 * a4 / 185794560.0;
     const double rx = s * tx, ry = s * ty, rz = s * tz;
     const double qx = Q[4 * p], qy = Q[4 * p + 1], qz = Q[4 * p + 2], qw = Q[4 * p + 3];
     // (c, r) * (qw, q) = (c qw - r.q, c q + qw r + r x q)
@@ -66,10 +68,10 @@ double kick_drift_range(Particles& P, const Vec3* x_ref, std::size_t begin, std:
   const double d2max = kick_drift_simd(P.x[0].data(), P.v[0].data(), P.omega[0].data(), P.q[0].coeffs().data(),
                                        P.force[0].data(), P.torque[0].data(), P.mass.data(), P.inertia[0].data(),
                                        x_ref[0].data(), begin, end, h, dt, a2max);
-  if (a2max > 1e-6)
+  if (a2max > kSeriesAngle2)
     for (std::size_t p = begin; p < end; ++p) {
       const Vec3 theta = dt * P.omega[p];
-      if (theta.squaredNorm() > 1e-6) P.q[p] = (rotation_from_vector(theta) * P.q[p]).normalized();
+      if (theta.squaredNorm() > kSeriesAngle2) P.q[p] = (rotation_from_vector(theta) * P.q[p]).normalized();
     }
   return d2max;
 }
