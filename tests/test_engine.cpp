@@ -604,3 +604,108 @@ TEST(Integrate, FastSpinnerTurnsByOmegaTimesTime) {
   const Quat expect(Eigen::AngleAxisd(std::fmod(2000 * per_step, 4 * kPi), axis));
   EXPECT_LT(w.particles.q[0].angularDistance(expect), 1e-10);
 }
+
+TEST(Contacts, HertzWallBlocksAreBitIdenticalToTheScalarLoop) {
+  // The blocked wall kernel of contact/hertz_wall.cpp against the generic loop over evaluate() (its twin), bit for
+  // bit in every result and spring: the spheres of a bed settled in a cylindrical mould on a floor, each paired
+  // with the floor, the mould (narrowed a little, so that the rim presses) and a disc lid set just into the bed's
+  // top, all three tilted a little; the walls moving and spinning (so that the wall's velocity at the contact point counts); springs of
+  // several sizes, states 0, 1 and 2; ranges that start and end off the kernel's blocks of 64; history strides 3
+  // and 6 (a world whose other laws keep more history).
+  World w;
+  add_material(w, "m", 2500, 5e7, 0.25);
+  hertz_everywhere(w, 0.5, 0.3);
+  Wall floor = plane(Vec3::Zero(), Vec3::UnitZ());
+  Wall mould;
+  mould.shape = WallShape::Cylinder;
+  mould.radius = 0.02;
+  mould.height = 0.06;
+  w.walls = {floor, mould};
+  Rng rng(11);
+  FillRegion box;
+  box.kind = FillRegion::Kind::Cylinder;
+  box.radius = 0.0195;
+  box.height = 0.03;
+  RadiusDistribution d;
+  d.kind = RadiusDistribution::Kind::Uniform;
+  d.min = 0.001;
+  d.max = 0.0016;
+  const auto r = d.draw(1400, rng);
+  const auto x = random_fill(box, r, {}, {}, rng);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    w.particles.add_sphere(x[k], r[k], 2500, 0, Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), -0.2));
+  w.initialize(0.2 * w.critical_time_step());
+  for (int s = 0; s < 1500; ++s) w.step();
+  const Particles& P = w.particles;
+  const std::size_t np = P.size();
+  ASSERT_GT(np, 500u);
+  double top = 0.0;
+  for (std::size_t p = 0; p < np; ++p) top = std::max(top, P.x[p].z() + P.radius[p]);
+  std::vector<Wall> walls = w.walls;
+  // Tilted a little, so that no component of a normal is zero (the order of a dot product's terms then shows).
+  walls[0].axis = Vec3(0.03, -0.02, 1.0).normalized();
+  walls[1].axis = Vec3(-0.01, 0.015, 1.0).normalized();
+  walls[1].radius = 0.0196;
+  walls[1].velocity = Vec3(0.01, -0.02, 0.005);
+  walls[1].omega = Vec3(0.3, 0.1, 2.0);
+  Wall lid;
+  lid.shape = WallShape::Disc;
+  lid.point0 = lid.point = Vec3(0, 0, top - 0.0015);
+  lid.axis0 = lid.axis = -Vec3(0.02, 0.01, 1.0).normalized();
+  lid.radius = 0.02;
+  lid.velocity = Vec3(0.0, 0.0, -0.05);
+  lid.omega = Vec3(-0.5, 0.2, 0.0);
+  walls.push_back(lid);
+  // Every sphere against every wall, sorted by sphere, as the engine's lists are.
+  std::vector<std::uint32_t> ci, cw;
+  for (std::size_t p = 0; p < np; ++p)
+    for (std::uint32_t k = 0; k < 3; ++k) ci.push_back(static_cast<std::uint32_t>(p)), cw.push_back(k);
+  const std::size_t n = ci.size();
+  std::vector<std::uint8_t> act(n);
+  for (auto& a : act) a = static_cast<std::uint8_t>(rng.uniform() * 3.0);
+  const auto& law = static_cast<const HertzMindlinLaw&>(*w.interactions.laws()[0]);
+  struct Out {
+    std::vector<double> h, fn, sn, cn, en;
+    std::vector<Vec3> f, ti, tj;
+    std::vector<std::uint8_t> act;
+  };
+  for (int stride : {3, 6}) {
+    std::vector<double> hist(n * stride);
+    for (std::size_t k = 0; k < n; ++k)
+      if (k % 3 != 0)
+        for (int s = 0; s < stride; ++s) hist[k * stride + s] = rng.uniform(-2e-5, 2e-5);
+    auto run = [&](bool blocked) {
+      Out o{hist, std::vector<double>(n, 7.0), std::vector<double>(n, 7.0), std::vector<double>(n, 7.0),
+            std::vector<double>(n, 7.0), std::vector<Vec3>(n, Vec3::Constant(7.0)),
+            std::vector<Vec3>(n, Vec3::Constant(7.0)), std::vector<Vec3>(n, Vec3::Constant(7.0)), act};
+      const WallBatch b{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), ci.data(),
+                        cw.data(), walls.data(), o.h.data(), stride, o.f.data(), o.ti.data(), o.tj.data(),
+                        o.fn.data(), o.sn.data(), o.cn.data(), o.en.data(), o.act.data(), w.dt()};
+      for (auto [lo, hi] : {std::pair<std::size_t, std::size_t>{0, 5}, {5, n - 70}, {n - 70, n}}) {
+        if (blocked) law.wall_batch(b, lo, hi);
+        else law.ContactLawImpl<HertzMindlinLaw>::wall_batch(b, lo, hi);
+      }
+      return o;
+    };
+    SCOPED_TRACE(testing::Message() << "stride " << stride);
+    const Out a = run(true), b = run(false);
+    expect_same_pair_results(a, b);
+    EXPECT_TRUE(same_bits(a.sn, b.sn));
+    EXPECT_TRUE(same_bits(a.cn, b.cn));
+    // the comparison is not empty: contacts in touch with each wall, some of them sliding, and cleared ones
+    std::size_t touching[3] = {0, 0, 0}, sliding = 0, cleared = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      cleared += act[k] != 0 && a.act[k] == 0;
+      if (a.act[k] != 1) continue;
+      ++touching[cw[k]];
+      // force on the sphere -F_n n + F_t with F_t normal to n: |F_t|^2 = |F|^2 - F_n^2, capped at (mu F_n)^2
+      const double ft2 = a.f[k].squaredNorm() - a.fn[k] * a.fn[k];
+      sliding += a.fn[k] > 0.0 && ft2 >= (1.0 - 1e-6) * 0.09 * a.fn[k] * a.fn[k];
+    }
+    EXPECT_GT(touching[0], 20u);
+    EXPECT_GT(touching[1], 20u);
+    EXPECT_GT(touching[2], 20u);
+    EXPECT_GT(sliding, 10u);
+    EXPECT_GT(cleared, 100u);
+  }
+}

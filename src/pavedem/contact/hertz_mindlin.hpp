@@ -57,6 +57,9 @@ class HertzMindlinLaw final : public ContactLawImpl<HertzMindlinLaw> {
   void pair_batch(const PairBatch& b, std::size_t begin, std::size_t end) const override;
   /// The Hertz family (hertz_family_row()), without rolling resistance.
   const PairFamily* pair_family(double* row) const override;
+  /// Wall contacts in blocks, the force loop written for the vectoriser (contact/hertz_wall.cpp): the same bits as
+  /// the generic wall loop over evaluate() (ContactLawImpl::wall_batch, its twin in the tests).
+  void wall_batch(const WallBatch& b, std::size_t begin, std::size_t end) const override;
   double damping_coefficient() const { return damp_; }
   double shear_ratio() const { return shear_ratio_; }
   /// The generic loop over evaluate(), kept as the twin the vector kernel is tested against.

@@ -1,0 +1,163 @@
+// Hertz-Mindlin particle-wall contacts in blocks: the wall geometry per contact (Wall::probe, scalar: planes, discs
+// and cylinders differ), then the law's force for the whole block in one loop written for the vectoriser, then the
+// stores. It performs the IEEE operations of wall_loop() with HertzMindlinLaw::evaluate() and tangential_force()
+// (contact/wall_kernel.hpp, hertz_mindlin.hpp, tangential.hpp) in the same order, so its results are the scalar
+// loop's bit for bit (tests/test_engine.cpp, Contacts.HertzWallBlocksAreBitIdenticalToTheScalarLoop).
+#include <algorithm>
+#include <cmath>
+
+#include "pavedem/contact/hertz_mindlin.hpp"
+#include "pavedem/core/simd.hpp"
+#include "pavedem/geometry/wall.hpp"
+
+namespace pavedem {
+
+namespace {
+
+constexpr std::size_t kWallBlock = 64;
+
+struct WallConstants {
+  double E, G, damp, shear_ratio, mu, dt;
+};
+
+/// The law's force for the m contacts of a block, from their geometry (touching: overlap > 0), into its arrays.
+/// History h (3 per contact, block-local copy) is read and written.
+PAVEDEM_CLONES void hertz_wall_forces(std::size_t m, const WallConstants& k, const double* __restrict bov,
+                                      const double* __restrict bnx, const double* __restrict bny,
+                                      const double* __restrict bnz, const double* __restrict bvx,
+                                      const double* __restrict bvy, const double* __restrict bvz,
+                                      const double* __restrict bre, const double* __restrict bme,
+                                      double* __restrict hx_, double* __restrict hy_, double* __restrict hz_,
+                                      double* __restrict bfx, double* __restrict bfy, double* __restrict bfz,
+                                      double* __restrict bfn, double* __restrict bsn, double* __restrict bcn,
+                                      double* __restrict ben) {
+#pragma omp simd
+  for (std::size_t q = 0; q < m; ++q) {
+    const double ov = bov[q];
+    const bool touching = ov > 0.0;
+    const double nx = bnx[q], ny = bny[q], nz = bnz[q];
+    const double vx = bvx[q], vy = bvy[q], vz = bvz[q];
+    // evaluate(): a contact in reach but not touching gets zeros and a cleared history.
+    const double a = std::sqrt(touching ? bre[q] * ov : 0.0);
+    const double sn = 2.0 * k.E * a;
+    const double st = 8.0 * k.G * a;
+    const double vn = (nx * vx + ny * vy) + nz * vz;
+    const double fe = (4.0 / 3.0) * k.E * a * ov;
+    const double root_snm = std::sqrt(sn * bme[q]);
+    const double cn = k.damp * root_snm;
+    double fn = fe + cn * vn;
+    fn = fn < 0.0 ? 0.0 : fn;
+    const double ct = cn * k.shear_ratio;
+    const double cap = k.mu * fn;
+    // tangential_force()
+    double hx = hx_[q], hy = hy_[q], hz = hz_[q];
+    const double tvx = vx - nx * vn, tvy = vy - ny * vn, tvz = vz - nz * vn;
+    const double len0 = (hx * hx + hy * hy) + hz * hz;
+    if (len0 > 0.0) {
+      const double hn = (nx * hx + ny * hy) + nz * hz;
+      hx = hx - nx * hn, hy = hy - ny * hn, hz = hz - nz * hn;
+      const double len1 = (hx * hx + hy * hy) + hz * hz;
+      const double sc = len1 > 0.0 ? std::sqrt(len0 / (len1 > 0.0 ? len1 : 1.0)) : 1.0;
+      hx = hx * sc, hy = hy * sc, hz = hz * sc;
+    }
+    hx = hx + tvx * k.dt, hy = hy + tvy * k.dt, hz = hz + tvz * k.dt;
+    double fx = -st * hx - ct * tvx, fy = -st * hy - ct * tvy, fz = -st * hz - ct * tvz;
+    const double ft2 = (fx * fx + fy * fy) + fz * fz;
+    if (ft2 > cap * cap) {
+      const double s = ft2 > 0.0 ? cap / std::sqrt(ft2 > 0.0 ? ft2 : 1.0) : 0.0;
+      fx = fx * s, fy = fy * s, fz = fz * s;
+      const bool stiff = st > 0.0;
+      const double kt = stiff ? st : 1.0;
+      hx = stiff ? -(fx + ct * tvx) / kt : 0.0;
+      hy = stiff ? -(fy + ct * tvy) / kt : 0.0;
+      hz = stiff ? -(fz + ct * tvz) / kt : 0.0;
+    }
+    const double et = 0.5 * st * ((hx * hx + hy * hy) + hz * hz);
+    hx_[q] = touching ? hx : 0.0;
+    hy_[q] = touching ? hy : 0.0;
+    hz_[q] = touching ? hz : 0.0;
+    bfx[q] = touching ? -fn * nx + fx : 0.0;
+    bfy[q] = touching ? -fn * ny + fy : 0.0;
+    bfz[q] = touching ? -fn * nz + fz : 0.0;
+    bfn[q] = touching ? fn : 0.0;
+    bsn[q] = touching ? sn : 0.0;
+    bcn[q] = touching ? cn : 0.0;
+    ben[q] = touching ? 0.4 * fe * ov + et : 0.0;
+  }
+}
+
+}  // namespace
+
+void HertzMindlinLaw::wall_batch(const WallBatch& b, std::size_t begin, std::size_t end) const {
+  if (b.stride < 3) {  // a history laid out for another law: the generic loop
+    ContactLawImpl<HertzMindlinLaw>::wall_batch(b, begin, end);
+    return;
+  }
+  const WallConstants k{p_.youngs_eff, p_.shear_eff, damp_, shear_ratio_, p_.friction, b.dt};
+  const double reach = this->reach();
+  alignas(64) double bov[kWallBlock], bnx[kWallBlock], bny[kWallBlock], bnz[kWallBlock], bvx[kWallBlock],
+      bvy[kWallBlock], bvz[kWallBlock], bre[kWallBlock], bme[kWallBlock], bli[kWallBlock];
+  alignas(64) double hx[kWallBlock], hy[kWallBlock], hz[kWallBlock], bfx[kWallBlock], bfy[kWallBlock],
+      bfz[kWallBlock], bfn[kWallBlock], bsn[kWallBlock], bcn[kWallBlock], ben[kWallBlock];
+  alignas(64) std::uint8_t in_reach[kWallBlock];
+  alignas(64) Vec3 cps[kWallBlock];
+  for (std::size_t c0 = begin; c0 < end; c0 += kWallBlock) {
+    const std::size_t m = std::min(kWallBlock, end - c0);
+    // The geometry, as wall_loop() has it: overlap and normal from the wall's shape, the relative velocity of the
+    // contact point. Out of reach: no force (the stores below clear the contact once).
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::size_t c = c0 + q;
+      const std::uint32_t i = b.i[c];
+      const Wall& w = b.walls[b.wall[c]];
+      const double ri = b.radius[i];
+      double ov;
+      Vec3 n;
+      in_reach[q] = w.probe(b.x[i], ri, reach, ov, n);
+      if (!in_reach[q]) {
+        bov[q] = 0.0, bnx[q] = bny[q] = bnz[q] = bvx[q] = bvy[q] = bvz[q] = 0.0, bre[q] = bme[q] = 1.0;
+        hx[q] = hy[q] = hz[q] = 0.0, bli[q] = 0.0;
+        continue;
+      }
+      const double li = ri - 0.5 * ov;
+      const Vec3 cp = b.x[i] + li * n;
+      const Vec3 vr = b.v[i] + b.omega[i].cross(li * n) - w.velocity_at(cp);
+      bov[q] = ov, bnx[q] = n.x(), bny[q] = n.y(), bnz[q] = n.z();
+      bvx[q] = vr.x(), bvy[q] = vr.y(), bvz[q] = vr.z();
+      bre[q] = ri, bme[q] = b.mass[i], bli[q] = li;
+      cps[q] = cp;
+      const double* h = b.history + c * b.stride;
+      hx[q] = h[0], hy[q] = h[1], hz[q] = h[2];
+    }
+    hertz_wall_forces(m, k, bov, bnx, bny, bnz, bvx, bvy, bvz, bre, bme, hx, hy, hz, bfx, bfy, bfz, bfn, bsn, bcn,
+                      ben);
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::size_t c = c0 + q;
+      double* h = b.history + c * b.stride;
+      if (!in_reach[q]) {
+        if (b.active[c]) {
+          std::fill_n(h, b.stride, 0.0);
+          b.force[c].setZero();
+          b.torque_i[c].setZero();
+          b.torque_j[c].setZero();
+          b.normal_force[c] = b.stiffness[c] = b.damping[c] = b.energy[c] = 0.0;
+          b.active[c] = 0;
+        }
+        continue;
+      }
+      const Wall& w = b.walls[b.wall[c]];
+      const Vec3 n(bnx[q], bny[q], bnz[q]);
+      const Vec3 f(bfx[q], bfy[q], bfz[q]);
+      h[0] = hx[q], h[1] = hy[q], h[2] = hz[q];
+      b.force[c] = f;
+      b.torque_i[c] = bli[q] * n.cross(f) + Vec3::Zero();
+      b.torque_j[c] = (cps[q] - w.point).cross(-f) - Vec3::Zero();
+      b.normal_force[c] = bfn[q];
+      b.stiffness[c] = bsn[q];
+      b.damping[c] = bcn[q];
+      b.energy[c] = ben[q];
+      b.active[c] = bov[q] > 0.0 ? 1 : 2;
+    }
+  }
+}
+
+}  // namespace pavedem
