@@ -1,0 +1,180 @@
+#!/usr/bin/env python3
+"""Seed 000's first sensor trend at the lab's pace and at speed-up 8 (docs/validation.md, "Sensors").
+
+For every specimen seed with runs in the run folders, the two sensors' stabilised relative rotation and their
+first cycle's, from each run's analysis.json (written by `pavedem run`):
+  U1  runs/validate_scaling/U1_s<seed>  the built-in default at the lab's pace (speed-up 1), 10 gyrations
+  S8  runs/dashpot/S8_s<seed>           the same at the default's speed-up of 8, 10 gyrations
+  D8  runs/dashpot/D8_s<seed>           speed-up 8 with an eighth of the contact damping (validate_dashpot.sh)
+The rows are merged into docs/data/sensors_pace.csv (a row found again replaces the old one; rows whose runs are
+not here are kept), then per variant: the mean of each sensor, the lower minus the upper sensor (mean, sd, its
+standard error, a paired t), in how many specimens the upper turns less, and the chance of at least that many
+under a fair coin (one-sided sign test). Plots docs/img/sensors_pace.png. The same runs' %Gmm per gyration are
+merged into docs/data/dashpot.csv likewise, and D8 - S8 and U1 - S8 at N = 10 printed.
+
+The runs: `VARIANTS=U1 bash scripts/validate_density_scaling.sh SEED ...` and `bash scripts/validate_dashpot.sh
+SEED ...` (or `pavedem run --set simulation.seed=SEED --set gyratory.gyrations=10` for S8).
+
+  /usr/bin/python3 scripts/sensors_pace.py [RUNS_DIR]      (default: runs)
+"""
+import csv
+import json
+import math
+import os
+import statistics as st
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CSV = os.path.join(ROOT, "docs", "data", "sensors_pace.csv")
+PNG = os.path.join(ROOT, "docs", "img", "sensors_pace.png")
+GMM_CSV = os.path.join(ROOT, "docs", "data", "dashpot.csv")
+COLUMNS = ["specimen_seed", "variant", "upper_stabilised_deg", "lower_stabilised_deg", "upper_first_deg",
+           "lower_first_deg", "cycles"]
+FOLDERS = {"U1": ("validate_scaling", "U1_s"), "S8": ("dashpot", "S8_s"), "D8": ("dashpot", "D8_s")}
+
+
+def found_rows(runs):
+    rows = {}
+    for variant, (sub, prefix) in FOLDERS.items():
+        folder = os.path.join(runs, sub)
+        if not os.path.isdir(folder):
+            continue
+        for name in sorted(os.listdir(folder)):
+            path = os.path.join(folder, name, "analysis.json")
+            if not name.startswith(prefix) or not os.path.exists(path):
+                continue
+            with open(path) as f:
+                sensors = json.load(f).get("sensors", {})
+            if "upper" not in sensors or "lower" not in sensors:
+                continue
+            up, lo = sensors["upper"], sensors["lower"]
+            seed = name[len(prefix):]
+            rows[(seed, variant)] = {
+                "specimen_seed": seed, "variant": variant,
+                "upper_stabilised_deg": f"{up['stabilised_relative_rotation_deg']:.4f}",
+                "lower_stabilised_deg": f"{lo['stabilised_relative_rotation_deg']:.4f}",
+                "upper_first_deg": f"{up['first_relative_rotation_deg']:.4f}",
+                "lower_first_deg": f"{lo['first_relative_rotation_deg']:.4f}",
+                "cycles": str(min(up["cycles_analysed"], lo["cycles_analysed"])),
+            }
+    return rows
+
+
+def run_folders(runs):
+    """(seed, variant, folder) of every finished run of FOLDERS under `runs`."""
+    for variant, (sub, prefix) in FOLDERS.items():
+        folder = os.path.join(runs, sub)
+        if os.path.isdir(folder):
+            for name in sorted(os.listdir(folder)):
+                if name.startswith(prefix) and os.path.exists(os.path.join(folder, name, "summary.json")):
+                    yield name[len(prefix):], variant, os.path.join(folder, name)
+
+
+def merge_gmm(runs, seed_key):
+    """Merges each run's %Gmm per gyration into dashpot.csv; prints D8 - S8 and U1 - S8 at N = 10."""
+    rows = {}
+    if os.path.exists(GMM_CSV):
+        with open(GMM_CSV) as f:
+            for r in csv.DictReader(f):
+                rows.setdefault((r["specimen_seed"], r["variant"]), {})[int(r["gyration"])] = r["gmm_percent"]
+    for seed, variant, folder in run_folders(runs):
+        with open(os.path.join(folder, "gyrations.csv")) as f:
+            rows[(seed, variant)] = {int(r["gyration"]): r["gmm_percent"] for r in csv.DictReader(f)}
+    order = {"S8": 0, "D8": 1, "U1": 2}
+    tmp = GMM_CSV + ".tmp"
+    with open(tmp, "w") as f:
+        f.write("specimen_seed,variant,gyration,gmm_percent\n")
+        for key in sorted(rows, key=lambda k: (seed_key(k[0]), order.get(k[1], 9))):
+            for g in sorted(rows[key]):
+                f.write(f"{key[0]},{key[1]},{g},{rows[key][g]}\n")
+    os.replace(tmp, GMM_CSV)
+    seeds = sorted({k[0] for k in rows}, key=seed_key)
+    for name, v in (("D8 - S8", "D8"), ("U1 - S8", "U1")):
+        d = [float(rows[(s, v)][10]) - float(rows[(s, "S8")][10]) for s in seeds
+             if 10 in rows.get((s, v), {}) and 10 in rows.get((s, "S8"), {})]
+        if len(d) > 1:
+            print(f"%Gmm at N = 10, {name}: {st.mean(d):+.2f} +- {st.stdev(d):.2f} over {len(d)} specimens")
+
+
+def sign_test_p(k, n):
+    """P(at least k of n) for a fair coin."""
+    return sum(math.comb(n, j) for j in range(k, n + 1)) / 2.0 ** n
+
+
+def main():
+    runs = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "runs")
+    rows = {}
+    if os.path.exists(CSV):
+        with open(CSV) as f:
+            for r in csv.DictReader(f):
+                rows[(r["specimen_seed"], r["variant"])] = r
+    new = found_rows(runs)
+    rows.update(new)
+    order = {"U1": 0, "S8": 1, "D8": 2}
+    def seed_key(s):
+        return (0, int(s)) if s.isdigit() and int(s) > 1000 else (1, int(s)) if s.isdigit() else (2, 0)
+    keys = sorted(rows, key=lambda k: (seed_key(k[0]), order.get(k[1], 9)))
+    tmp = CSV + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
+        w.writeheader()
+        for k in keys:
+            w.writerow({c: rows[k][c] for c in COLUMNS})
+    os.replace(tmp, CSV)
+    print(f"{len(new)} rows from {runs}; {len(rows)} in {os.path.relpath(CSV, ROOT)}")
+    merge_gmm(runs, seed_key)
+    stats = {}
+    for v in ("U1", "S8", "D8"):
+        sel = [rows[k] for k in keys if k[1] == v]
+        if not sel:
+            continue
+        up = [float(r["upper_stabilised_deg"]) for r in sel]
+        lo = [float(r["lower_stabilised_deg"]) for r in sel]
+        d = [b - a for a, b in zip(up, lo)]
+        n, k = len(d), sum(x > 0 for x in d)
+        sd = st.stdev(d) if n > 1 else float("nan")
+        se = sd / math.sqrt(n) if n > 1 else float("nan")
+        stats[v] = (sel, up, lo, d)
+        print(f"{v}: {n} specimens, upper {st.mean(up):.2f} deg, lower {st.mean(lo):.2f} deg; lower - upper "
+              f"{st.mean(d):+.2f} +- {sd:.2f} (standard error {se:.2f}, t = {st.mean(d) / se:.2f}); the upper "
+              f"turns less in {k} of {n} (sign test, one-sided p = {sign_test_p(k, n):.3f})")
+    if "U1" in stats and "S8" in stats:
+        u = {r["specimen_seed"]: float(r["lower_stabilised_deg"]) - float(r["upper_stabilised_deg"])
+             for r in stats["U1"][0]}
+        s = {r["specimen_seed"]: float(r["lower_stabilised_deg"]) - float(r["upper_stabilised_deg"])
+             for r in stats["S8"][0]}
+        both = sorted(set(u) & set(s), key=seed_key)
+        if len(both) > 1:
+            dd = [u[x] - s[x] for x in both]
+            print(f"paired over {len(both)} specimens: (lower - upper) at U1 minus at S8 {st.mean(dd):+.2f} +- "
+                  f"{st.stdev(dd):.2f} (standard error {st.stdev(dd) / math.sqrt(len(dd)):.2f})")
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("no matplotlib: plot skipped")
+        return
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    for x, (v, label) in enumerate([("U1", "lab's pace (speed-up 1)"), ("S8", "speed-up 8"),
+                                    ("D8", "speed-up 8, damping / 8")]):
+        if v not in stats:
+            continue
+        d = stats[v][3]
+        ax.scatter([x] * len(d), d, alpha=0.7, label=f"{label}: {sum(y > 0 for y in d)} of {len(d)} above 0")
+        m = st.mean(d)
+        se = st.stdev(d) / math.sqrt(len(d)) if len(d) > 1 else 0.0
+        ax.errorbar([x + 0.15], [m], yerr=[se], fmt="k_", capsize=4)
+    ax.axhline(0.0, color="grey", lw=0.8)
+    ax.set_xticks(range(3), ["U1", "S8", "D8"])
+    ax.set_ylabel("lower minus upper sensor,\nstabilised relative rotation (deg)")
+    ax.set_title("Seed 000, 3.1: the upper sensor turns less (above 0); mean +- standard error in black",
+                 fontsize=9)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(PNG, dpi=120)
+    print(f"plot: {os.path.relpath(PNG, ROOT)}")
+
+
+if __name__ == "__main__":
+    main()
