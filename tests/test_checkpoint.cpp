@@ -40,13 +40,8 @@ World make_world() {
   reg.kind = FillRegion::Kind::Cylinder;
   reg.radius = 0.02;
   reg.height = 0.045;
-  RadiusDistribution d;
-  d.kind = RadiusDistribution::Kind::Uniform;
-  d.min = 0.0008;
-  d.max = 0.0011;
-  const auto r = d.draw(2600, rng);
-  const auto x = random_fill(reg, r, {}, {}, rng);
-  for (std::size_t k = 0; k < x.size(); ++k) w.particles.add_sphere(x[k], r[k], 2500, 0, Vec3(0, 0, -0.3));
+  const Cloud c = uniform_cloud(reg, 2600, 0.0008, 0.0011, rng);
+  for (std::size_t k = 0; k < c.x.size(); ++k) w.particles.add_sphere(c.x[k], c.r[k], 2500, 0, Vec3(0, 0, -0.3));
   return w;
 }
 

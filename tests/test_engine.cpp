@@ -45,14 +45,9 @@ World poured_bed(std::size_t n, NeighborMethod method, double height = 0.025, do
   FillRegion box;
   box.min = Vec3::Zero();
   box.max = Vec3(L, L, height);
-  RadiusDistribution d;
-  d.kind = RadiusDistribution::Kind::Uniform;
-  d.min = 0.001;
-  d.max = 0.002;
-  const auto r = d.draw(n, rng);
-  const auto x = random_fill(box, r, {}, {}, rng);
-  for (std::size_t k = 0; k < x.size(); ++k)
-    w.particles.add_sphere(x[k], r[k], 2500, 0, Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.3));
+  const Cloud c = uniform_cloud(box, n, 0.001, 0.002, rng);
+  for (std::size_t k = 0; k < c.x.size(); ++k)
+    w.particles.add_sphere(c.x[k], c.r[k], 2500, 0, Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.3));
   w.initialize(0.2 * w.critical_time_step());
   return w;
 }
@@ -626,14 +621,10 @@ TEST(Contacts, HertzWallBlocksAreBitIdenticalToTheScalarLoop) {
   box.kind = FillRegion::Kind::Cylinder;
   box.radius = 0.0195;
   box.height = 0.03;
-  RadiusDistribution d;
-  d.kind = RadiusDistribution::Kind::Uniform;
-  d.min = 0.001;
-  d.max = 0.0016;
-  const auto r = d.draw(1400, rng);
-  const auto x = random_fill(box, r, {}, {}, rng);
-  for (std::size_t k = 0; k < x.size(); ++k)
-    w.particles.add_sphere(x[k], r[k], 2500, 0, Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), -0.2));
+  const Cloud cloud = uniform_cloud(box, 1400, 0.001, 0.0016, rng);
+  for (std::size_t k = 0; k < cloud.x.size(); ++k)
+    w.particles.add_sphere(cloud.x[k], cloud.r[k], 2500, 0,
+                           Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), -0.2));
   w.initialize(0.2 * w.critical_time_step());
   for (int s = 0; s < 1500; ++s) w.step();
   const Particles& P = w.particles;

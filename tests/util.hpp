@@ -10,6 +10,7 @@
 
 #include "pavedem/contact/hertz_mindlin.hpp"
 #include "pavedem/core/rng.hpp"
+#include "pavedem/scenario/fill.hpp"
 #include "pavedem/contact/linear.hpp"
 #include "pavedem/world/world.hpp"
 
@@ -63,6 +64,24 @@ inline void open_box(World& w, double L, int material = 0) {
   w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX(), material));
   w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY(), material));
   w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY(), material));
+}
+
+/// Up to n non-overlapping spheres with radii uniform in [rmin, rmax] placed at random in `region` (random_fill
+/// places fewer when they do not fit): the positions, and the radii in the same order.
+struct Cloud {
+  std::vector<Vec3> x;
+  std::vector<double> r;
+};
+inline Cloud uniform_cloud(const FillRegion& region, std::size_t n, double rmin, double rmax, Rng& rng) {
+  RadiusDistribution d;
+  d.kind = RadiusDistribution::Kind::Uniform;
+  d.min = rmin;
+  d.max = rmax;
+  Cloud c;
+  c.r = d.draw(n, rng);
+  c.x = random_fill(region, c.r, {}, {}, rng);
+  c.r.resize(c.x.size());
+  return c;
 }
 
 inline double sphere_mass(double rho, double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; }
