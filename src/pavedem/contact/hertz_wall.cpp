@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "pavedem/contact/hertz_mindlin.hpp"
+#include "pavedem/contact/wall_kernel.hpp"
 #include "pavedem/core/simd.hpp"
 #include "pavedem/geometry/wall.hpp"
 
@@ -132,18 +133,11 @@ void HertzMindlinLaw::wall_batch(const WallBatch& b, std::size_t begin, std::siz
                       ben);
     for (std::size_t q = 0; q < m; ++q) {
       const std::size_t c = c0 + q;
-      double* h = b.history + c * b.stride;
       if (!in_reach[q]) {
-        if (b.active[c]) {
-          std::fill_n(h, b.stride, 0.0);
-          b.force[c].setZero();
-          b.torque_i[c].setZero();
-          b.torque_j[c].setZero();
-          b.normal_force[c] = b.stiffness[c] = b.damping[c] = b.energy[c] = 0.0;
-          b.active[c] = 0;
-        }
+        clear_wall_contact(b, c);
         continue;
       }
+      double* h = b.history + c * b.stride;
       const Wall& w = b.walls[b.wall[c]];
       const Vec3 n(bnx[q], bny[q], bnz[q]);
       const Vec3 f(bfx[q], bfy[q], bfz[q]);

@@ -10,6 +10,17 @@
 
 namespace pavedem {
 
+/// Wall contact k of `b` out of reach: cleared once (history and results zero, state 0); a clean one costs nothing.
+inline void clear_wall_contact(const WallBatch& b, std::size_t k) {
+  if (!b.active[k]) return;
+  std::fill_n(b.history + k * b.stride, b.stride, 0.0);
+  b.force[k].setZero();
+  b.torque_i[k].setZero();
+  b.torque_j[k].setZero();
+  b.normal_force[k] = b.stiffness[k] = b.damping[k] = b.energy[k] = 0.0;
+  b.active[k] = 0;
+}
+
 /// Evaluates wall contacts [begin, end) of `b` with `eval(kinematics, history, result)`. `reach` is the law's reach().
 template <class Eval>
 inline void wall_loop(const WallBatch& b, std::size_t begin, std::size_t end, double reach, Eval&& eval) {
@@ -20,15 +31,7 @@ inline void wall_loop(const WallBatch& b, std::size_t begin, std::size_t end, do
     ContactKinematics kin;
     const double ri = b.radius[i];
     if (!w.probe(b.x[i], ri, reach, kin.overlap, kin.normal)) {
-      // Out of reach: clear the contact once; a clean one costs nothing more.
-      if (b.active[k]) {
-        std::fill_n(hist, b.stride, 0.0);
-        b.force[k].setZero();
-        b.torque_i[k].setZero();
-        b.torque_j[k].setZero();
-        b.normal_force[k] = b.stiffness[k] = b.damping[k] = b.energy[k] = 0.0;
-        b.active[k] = 0;
-      }
+      clear_wall_contact(b, k);
       continue;
     }
     const double li = ri - 0.5 * kin.overlap;
