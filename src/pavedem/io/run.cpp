@@ -21,6 +21,20 @@ namespace pavedem::io {
 
 namespace {
 
+/// A resume note of scene_used.toml's header (after its prefix, kCopyResumed): where a resume took the run up and
+/// one key it changed, "t = T s (step N) with --set KEY=VALUE".
+std::string resume_note(double t, std::uint64_t step, const std::string& set) {
+  return fmt::format("t = {:.9g} s (step {}) with --set {}", t, step, set);
+}
+/// Reads a resume note back; false when it is not one.
+bool parse_resume_note(const std::string& note, double& t, unsigned long long& step, std::string& set) {
+  int used = 0;
+  if (std::sscanf(note.c_str(), "t = %lf s (step %llu) with --set %n", &t, &step, &used) != 2 || used == 0)
+    return false;
+  set = note.substr(static_cast<std::size_t>(used));
+  return true;
+}
+
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
@@ -393,10 +407,8 @@ RunSummary run_loop(Scene& scene, const RunOptions& options, RunState st, bool r
     for (const std::string& note : options.resume_notes) {
       double t = 0.0;
       unsigned long long step = 0;
-      int used = 0;
-      if (std::sscanf(note.c_str(), "t = %lf s (step %llu) with --set %n", &t, &step, &used) != 2 || used == 0)
-        continue;
-      const std::string set = note.substr(static_cast<std::size_t>(used));
+      std::string set;
+      if (!parse_resume_note(note, t, step, set)) continue;
       if (list.empty() || list.back()["step"] != step || list.back()["time_s"] != t)
         list.push_back({{"time_s", t}, {"step", step}, {"set", nlohmann::json::array()}});
       list.back()["set"].push_back(set);
@@ -520,14 +532,15 @@ RunSummary resume_run(const std::string& run_dir, RunOptions options) {
       const std::size_t next = eol == std::string::npos ? text.size() : eol + 1;
       const std::string line = text.substr(at, next - at);
       if (line.rfind(kCopyResumed, 0) == 0) {
-        const std::string note = line.substr(std::strlen(kCopyResumed));
+        const std::string note = line.substr(std::strlen(kCopyResumed), line.find('\n') - std::strlen(kCopyResumed));
         double t = 0.0;
         unsigned long long step = 0;
-        if (std::sscanf(note.c_str(), "t = %lf s (step %llu)", &t, &step) == 2 && step >= scene.world.steps()) {
+        std::string set;
+        if (parse_resume_note(note, t, step, set) && step >= scene.world.steps()) {
           dropped = true;
         } else {
           head += line;
-          options.resume_notes.push_back(note.substr(0, note.find('\n')));
+          options.resume_notes.push_back(note);
         }
       } else if (line.rfind(kCopyScene, 0) == 0 || line.rfind(kCopyOverride, 0) == 0) {
         head += line;
@@ -537,8 +550,7 @@ RunSummary resume_run(const std::string& run_dir, RunOptions options) {
       at = next;
     }
     for (const std::string& o : options.resume_overrides) {
-      const std::string note = fmt::format("t = {:.9g} s (step {}) with --set {}", scene.world.time(),
-                                           scene.world.steps(), o);
+      const std::string note = resume_note(scene.world.time(), scene.world.steps(), o);
       head += fmt::format("{}{}\n", kCopyResumed, note);
       options.resume_notes.push_back(note);
     }
