@@ -90,10 +90,6 @@ PAVEDEM_CLONES void hertz_wall_forces(std::size_t m, const WallConstants& k, con
 }  // namespace
 
 void HertzMindlinLaw::wall_batch(const WallBatch& b, std::size_t begin, std::size_t end) const {
-  if (b.stride < 3) {  // a history laid out for another law: the generic loop
-    ContactLawImpl<HertzMindlinLaw>::wall_batch(b, begin, end);
-    return;
-  }
   const WallConstants k{p_.youngs_eff, p_.shear_eff, damp_, shear_ratio_, p_.friction, b.dt};
   const double reach = this->reach();
   alignas(64) double bov[kWallBlock], bnx[kWallBlock], bny[kWallBlock], bnz[kWallBlock], bvx[kWallBlock],

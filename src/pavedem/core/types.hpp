@@ -40,17 +40,22 @@ inline Quat rotation_from_vector(const Vec3& theta) {
 /// Below this squared angle (rad^2) small_rotation() uses its series.
 constexpr double kSeriesAngle2 = 1e-2;
 
-/// The same rotation, without trigonometry for the angles of one time step: below a = 0.1 rad (kSeriesAngle2) the
-/// series cos(a/2) = 1 - a^2/8 + a^4/384 - a^6/46080 + a^8/10321920 and sin(a/2)/a = 1/2 - a^2/48 + a^4/3840 -
-/// a^6/645120 + a^8/185794560 are exact to double precision (the first term left out is below 3e-20). Summed
-/// from the largest term, so that below a = 1e-3 the last two terms round away and the result is that of the
-/// series to a^4 alone.
+/// cos(a/2) and sin(a/2)/a from a^2, for a below 0.1 rad (kSeriesAngle2): the series 1 - a^2/8 + a^4/384 -
+/// a^6/46080 + a^8/10321920 and 1/2 - a^2/48 + a^4/3840 - a^6/645120 + a^8/185794560 are exact to double precision
+/// there (the first term left out is below 3e-20). Summed from the largest term, so that below a = 1e-3 the last
+/// two terms round away and the result is that of the series to a^4 alone. Also the integrator's (world/integrate.cpp).
+[[gnu::always_inline]] inline void half_angle_series(double a2, double& c, double& s) {
+  const double a4 = a2 * a2;
+  c = 1.0 - a2 / 8.0 + a4 / 384.0 - a4 * a2 / 46080.0 + a4 * a4 / 10321920.0;
+  s = 0.5 - a2 / 48.0 + a4 / 3840.0 - a4 * a2 / 645120.0 + a4 * a4 / 185794560.0;
+}
+
+/// The same rotation, without trigonometry for the angles of one time step (half_angle_series() below 0.1 rad).
 inline Quat small_rotation(const Vec3& theta) {
   const double a2 = theta.squaredNorm();
   if (a2 > kSeriesAngle2) return rotation_from_vector(theta);
-  const double a4 = a2 * a2;
-  const double c = 1.0 - a2 / 8.0 + a4 / 384.0 - a4 * a2 / 46080.0 + a4 * a4 / 10321920.0;
-  const double s = 0.5 - a2 / 48.0 + a4 / 3840.0 - a4 * a2 / 645120.0 + a4 * a4 / 185794560.0;
+  double c, s;
+  half_angle_series(a2, c, s);
   return Quat(c, s * theta.x(), s * theta.y(), s * theta.z());
 }
 

@@ -31,15 +31,14 @@ PAVEDEM_CLONES double kick_drift_simd(double* __restrict X, double* __restrict V
     const double d2 = ex * ex + ey * ey + ez * ez;
     d2max = d2 > d2max ? d2 : d2max;
     // Rotation by theta = dt omega as the quaternion (cos(a/2), sin(a/2)/a theta), by the series of
-    // small_rotation() (core/types.hpp), exact to double precision up to a = 0.1 rad; larger angles (never seen in
+    // half_angle_series() (core/types.hpp), exact to double precision up to a = 0.1 rad; larger angles (never seen in
     // a step: 10^4 rad/s at dt = 1e-5 s) are redone with trigonometry after the loop.
     const double tx = dt * wx, ty = dt * wy, tz = dt * wz;
     const double a2 = tx * tx + ty * ty + tz * tz;
     const bool small = a2 <= kSeriesAngle2;
     a2max = a2 > a2max ? a2 : a2max;
-    const double a4 = a2 * a2;
-    const double c = 1.0 - a2 / 8.0 + a4 / 384.0 - a4 * a2 / 46080.0 + a4 * a4 / 10321920.0;
-    const double s = 0.5 - a2 / 48.0 + a4 / 3840.0 - a4 * a2 / 645120.0 + a4 * a4 / 185794560.0;
+    double c, s;
+    half_angle_series(a2, c, s);
     const double rx = s * tx, ry = s * ty, rz = s * tz;
     const double qx = Q[4 * p], qy = Q[4 * p + 1], qz = Q[4 * p + 2], qw = Q[4 * p + 3];
     // (c, r) * (qw, q) = (c qw - r.q, c q + qw r + r x q)
