@@ -17,6 +17,9 @@
 //                   the kernel the engine picks (the AVX-512 intrinsics of contact/hertz_avx512.cpp where the
 //                   processor has them); PairBatch_HertzMindlinLoop switches that off (detail::set_hand_kernels):
 //                   the vectoriser's loop of contact/hertz_kernel.cpp, which gives the same bits.
+//                   PairBatch_HertzMindlinCached gives the AVX-512 kernel each contact's R* and m* as the engine
+//                   does (PairBatch::radius_eff, mass_eff, kept by World::rebuild_lists); the other two compute
+//                   them from the particles' radii and masses.
 //   StepFree/*      World::step() on spheres far apart, no walls, no gravity: no contacts and no rebuilds, so it
 //                   times the integration (half kicks, drift, rotation), the rebuild test and the empty force pass.
 //   StepBed/*       World::step() on a settled bed of d = 4 mm spheres in a box with five walls (the dense bed's
@@ -217,7 +220,7 @@ BENCHMARK(BM_Neighbor_Brute_Poly10)->Arg(1000)->Arg(3000)->Unit(benchmark::kMicr
 // The candidate pairs and their tangential history are copied out of a settled bed; the law's batch kernel then
 // evaluates them all against the bed's particle state, writing into arrays of our own, as compute_forces() does.
 // The history keeps accumulating from call to call, as it would over as many steps of a resting bed.
-void pair_batch(benchmark::State& st, bool hand) {
+void pair_batch(benchmark::State& st, bool hand, bool cached = false) {
   World& w = settled_bed(static_cast<std::size_t>(st.range(0)));
   const ContactSet& cs = w.particle_contacts();
   const std::size_t m = cs.size();
@@ -232,6 +235,16 @@ void pair_batch(benchmark::State& st, bool hand) {
               .force = force.data(), .torque_i = ti.data(), .torque_j = tj.data(), .normal_force = fn.data(),
               .stiffness = nullptr, .damping = nullptr, .energy = en.data(), .active = active.data(),
               .dt = w.dt()};
+  std::vector<double> re(m), me(m);
+  if (cached) {
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::uint32_t i = ci[k], j = cj[k];
+      re[k] = P.radius[i] * P.radius[j] / (P.radius[i] + P.radius[j]);
+      me[k] = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+    }
+    b.radius_eff = re.data();
+    b.mass_eff = me.data();
+  }
   const ContactLaw& law = *w.interactions.laws().at(0);
   detail::set_hand_kernels(hand);
   for (auto _ : st) {
@@ -250,6 +263,8 @@ void pair_batch(benchmark::State& st, bool hand) {
 }
 void BM_PairBatch_HertzMindlin(benchmark::State& st) { pair_batch(st, true); }
 void BM_PairBatch_HertzMindlinLoop(benchmark::State& st) { pair_batch(st, false); }
+void BM_PairBatch_HertzMindlinCached(benchmark::State& st) { pair_batch(st, true, true); }
+BENCHMARK(BM_PairBatch_HertzMindlinCached)->Arg(2000)->Arg(10000)->Arg(30000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PairBatch_HertzMindlin)->Arg(2000)->Arg(10000)->Arg(30000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PairBatch_HertzMindlinLoop)->Arg(2000)->Arg(10000)->Arg(30000)->Unit(benchmark::kMicrosecond);
 

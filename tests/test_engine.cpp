@@ -454,7 +454,8 @@ TEST(Determinism, SpatialSortingDoesNotChangeThePhysics) {
 TEST(Contacts, HandKernelIsBitIdenticalToTheVectorisedOne) {
   // The AVX-512 kernel (contact/hertz_avx512.cpp) against the vectoriser's loop of hertz_kernel.cpp on the contacts
   // of a settling bed, bit for bit: one law and a mixture of two (rows per contact), with and without stiffness and
-  // damping, over a range that starts and ends off a multiple of eight (the loop takes the tails).
+  // damping, over a range that starts and ends off a multiple of eight (the loop takes the tails); and with R* and
+  // m* read from the contact list's arrays (as in a run) instead of computed.
   if (!detail::hand_hertz_available()) GTEST_SKIP() << "no AVX-512 on this processor";
   World w = poured_bed(1500, NeighborMethod::Cells, 0.03);
   for (int s = 0; s < 3000; ++s) w.step();
@@ -475,7 +476,11 @@ TEST(Contacts, HandKernelIsBitIdenticalToTheVectorisedOne) {
     std::vector<Vec3> f, ti, tj;
     std::vector<std::uint8_t> act;
   };
-  auto run = [&](bool hand, bool loads, bool mixed) {
+  ASSERT_EQ(c.radius_eff.size(), n);
+  ASSERT_EQ(c.mass_eff.size(), n);
+  // cached: the kernel reads R* and m* from the list's arrays (World::rebuild_lists), as in a run, instead of
+  // computing them from the particles' radii and masses
+  auto run = [&](bool hand, bool loads, bool mixed, bool cached = false) {
     Out o{c.history, std::vector<double>(n, 7.0), std::vector<double>(n, 7.0), std::vector<double>(n, 7.0),
           std::vector<double>(n, 7.0), std::vector<Vec3>(n, Vec3::Constant(7.0)),
           std::vector<Vec3>(n, Vec3::Constant(7.0)), std::vector<Vec3>(n, Vec3::Constant(7.0)), c.active};
@@ -483,7 +488,7 @@ TEST(Contacts, HandKernelIsBitIdenticalToTheVectorisedOne) {
     const PairBatch b{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), c.i.data(), c.j.data(),
                       o.h.data(), c.stride, o.f.data(), o.ti.data(), o.tj.data(), o.fn.data(),
                       loads ? o.sn.data() : nullptr, loads ? o.cn.data() : nullptr, o.en.data(), o.act.data(),
-                      w.dt()};
+                      w.dt(), cached ? c.radius_eff.data() : nullptr, cached ? c.mass_eff.data() : nullptr};
     detail::set_hand_kernels(hand);
     // three calls, as a thread's chunks would make them: [0, 3), [3, n - 5), [n - 5, n)
     for (auto [lo, hi] : {std::pair<std::size_t, std::size_t>{0, 3}, {3, n - 5}, {n - 5, n}})
@@ -494,11 +499,14 @@ TEST(Contacts, HandKernelIsBitIdenticalToTheVectorisedOne) {
   for (bool loads : {false, true})
     for (bool mixed : {false, true}) {
       SCOPED_TRACE(testing::Message() << "loads " << loads << ", mixed " << mixed);
-      const Out a = run(true, loads, mixed), b = run(false, loads, mixed);
+      const Out a = run(true, loads, mixed), b = run(false, loads, mixed), k = run(true, loads, mixed, true);
       expect_same_pair_results(a, b);
+      expect_same_pair_results(k, b);
       if (loads) {
         EXPECT_TRUE(same_bits(a.sn, b.sn));
         EXPECT_TRUE(same_bits(a.cn, b.cn));
+        EXPECT_TRUE(same_bits(k.sn, b.sn));
+        EXPECT_TRUE(same_bits(k.cn, b.cn));
       }
       // the comparison is not empty: contacts in touch, some sliding (the spring set back to the cap)
       std::size_t touching = 0, sliding = 0;

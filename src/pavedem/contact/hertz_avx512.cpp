@@ -12,7 +12,9 @@
 //   and written as three full vectors, de- and re-interleaved by permutes (history with a longer stride, as with
 //   epsd rolling resistance, row by row);
 // - one pass over eight contacts in registers, instead of block arrays written by one loop and read by the next;
-// - the slip branch (four divisions and a square root) is computed only when a lane of the eight slides.
+// - the slip branch (four divisions and a square root) is computed only when a lane of the eight slides;
+// - R* and m* are read from the contact list where the engine keeps them (PairBatch::radius_eff, mass_eff, the same
+//   expressions computed at the list's rebuild): two divisions and the two gathers of mass fewer per eight contacts.
 //
 // Built for AVX-512 F/VL/DQ/BW with a target pragma and called only when the processor has them
 // (hand_hertz_available()); hertz_kernel.cpp keeps the tails of fewer than eight contacts.
@@ -146,6 +148,8 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
   const double* __restrict W = b.omega->data();
   const double* __restrict R = b.radius;
   const double* __restrict M = b.mass;
+  const double* __restrict RE = b.radius_eff;
+  const double* __restrict ME = b.mass_eff;
   const std::uint32_t* __restrict I = b.i;
   const std::uint32_t* __restrict J = b.j;
   double* __restrict H = b.history;
@@ -172,7 +176,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
         __builtin_prefetch(V + 3 * j);
         __builtin_prefetch(W + 3 * j);
         __builtin_prefetch(R + j);
-        __builtin_prefetch(M + j);
+        if (!ME) __builtin_prefetch(M + j);
       }
     const __m256i vi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(I + c));
     const __m256i vj = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(J + c));
@@ -212,9 +216,15 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
       vy = vadd(vsub(viy, vjy), vsub(vmul(az, nx), vmul(ax, nz)));
       vz = vadd(vsub(viz, vjz), vsub(vmul(ax, ny), vmul(ay, nx)));
     }
-    const __m512d reff = _mm512_div_pd(vmul(ri, rj), rs);
-    const __m512d mi = _mm512_i32gather_pd(vi, M, 8), mj = _mm512_i32gather_pd(vj, M, 8);
-    const __m512d meff = _mm512_div_pd(vmul(mi, mj), vadd(mi, mj));
+    __m512d reff, meff;
+    if (ME) {
+      reff = _mm512_loadu_pd(RE + c);
+      meff = _mm512_loadu_pd(ME + c);
+    } else {
+      reff = _mm512_div_pd(vmul(ri, rj), rs);
+      const __m512d mi = _mm512_i32gather_pd(vi, M, 8), mj = _mm512_i32gather_pd(vj, M, 8);
+      meff = _mm512_div_pd(vmul(mi, mj), vadd(mi, mj));
+    }
     const __m512d E = row_value<kUniform>(T, lrow, 0), G = row_value<kUniform>(T, lrow, 1);
     const __m512d damp = row_value<kUniform>(T, lrow, 2);
     const __m512d a = _mm512_sqrt_pd(vmul(reff, ov));

@@ -60,6 +60,10 @@ struct PairBatch {
   double* energy;
   std::uint8_t* active;
   double dt;
+  /// R* and m* of each contact, computed when the list was built (World::rebuild_lists), or null: a kernel then
+  /// computes them from radius and mass. Either way they are `ri rj / (ri + rj)` and `mi mj / (mi + mj)`, bit for bit.
+  const double* radius_eff = nullptr;
+  const double* mass_eff = nullptr;
 };
 
 struct Wall;

@@ -44,6 +44,9 @@ struct ContactSet {
   std::vector<std::int16_t> law;   ///< index into InteractionTable::laws()
   std::vector<double> history;     ///< `stride` doubles per contact
   int stride = 0;
+  /// Particle pairs only: R* and m* of each contact, set by World::rebuild_lists from the particles' radii and
+  /// masses (which change only where the lists are rebuilt: new particles, a restored state, initialize()).
+  std::vector<double> radius_eff, mass_eff;
   /// Whether stiffness and damping are kept: wall contacts need them (the servos' gains), particle pairs do not.
   explicit ContactSet(bool keep_loads = true) : loads(keep_loads) {}
   const bool loads;

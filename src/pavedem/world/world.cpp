@@ -213,6 +213,8 @@ void World::rebuild_lists() {
   // The laws of the new pairs, the displacement reference and the bounding box: per particle or per contact, in
   // parallel (minima and maxima do not depend on the order they are taken in).
   const std::size_t n = particles.size(), npp = pp_.size(), npw = pw_.size();
+  pp_.radius_eff.resize(npp);
+  pp_.mass_eff.resize(npp);
   x_ref_.resize(n);
   const std::size_t nt = static_cast<std::size_t>(omp_get_max_threads());
   box_lo_.assign(nt, Vec3::Constant(std::numeric_limits<double>::infinity()));
@@ -223,8 +225,10 @@ void World::rebuild_lists() {
     const std::size_t tn = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     const Particles& P = particles;
-    for (std::size_t k = npp * t / tn; k < npp * (t + 1) / tn; ++k)
+    for (std::size_t k = npp * t / tn; k < npp * (t + 1) / tn; ++k) {
       pp_.law[k] = static_cast<std::int16_t>(interactions.index(P.material[pp_.i[k]], P.material[pp_.j[k]]));
+      set_pair_constants(k);
+    }
     for (std::size_t k = npw * t / tn; k < npw * (t + 1) / tn; ++k)
       pw_.law[k] = static_cast<std::int16_t>(interactions.index(P.material[pw_.i[k]], walls[pw_.j[k]].material));
     Vec3 lo = box_lo_[t], hi = box_hi_[t];
@@ -381,6 +385,14 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
   }
 }
 
+void World::set_pair_constants(std::size_t k) {
+  // As ContactKinematics' radius_eff and mass_eff (pair_kernel.hpp), bit for bit.
+  const std::uint32_t i = pp_.i[k], j = pp_.j[k];
+  const Particles& P = particles;
+  pp_.radius_eff[k] = P.radius[i] * P.radius[j] / (P.radius[i] + P.radius[j]);
+  pp_.mass_eff[k] = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+}
+
 [[gnu::always_inline]] inline void World::sum_particle(std::size_t p, bool kick) {
   sum_particle_from(p, adj_start_[p], particles.mass[p] * weight_g_, Vec3::Zero(), kick);
 }
@@ -534,7 +546,7 @@ void World::compute_forces(bool kick) {
                         pp_.stride,         pp_.force.data(),    pp_.torque_i.data(), pp_.torque_j.data(),
                         pp_.normal_force.data(), pp_.loads ? pp_.stiffness.data() : nullptr,
                         pp_.loads ? pp_.damping.data() : nullptr, pp_.energy.data(),
-                        pp_.active.data(),  dt_};
+                        pp_.active.data(),  dt_,                 pp_.radius_eff.data(), pp_.mass_eff.data()};
 
   // One pass in chunks of particles, in one parallel region. Every thread takes one contiguous range of particles,
   // about the same number of contacts for each (thread_split(); the contacts are sorted by i: a particle range is a

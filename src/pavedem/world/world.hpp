@@ -118,6 +118,8 @@ class World {
 
  private:
   void rebuild_lists();
+  /// Contact k's R* and m* (pp_.radius_eff, mass_eff) from its particles, for the kernels; sized by the caller.
+  void set_pair_constants(std::size_t k);
   /// Automatic skin: weighs what the candidates out of touch cost per step against what rebuilding costs per step.
   void adapt_skin();
   /// Whether the lists must be rebuilt, given the largest squared particle displacement since the last rebuild.

@@ -174,6 +174,9 @@ void World::restore_state(BinaryReader& in) {
   pp_.stride = pw_.stride = interactions.max_history();
   restore_contacts(in, pp_, m, m, nlaws);
   restore_contacts(in, pw_, m, walls.size(), nlaws);
+  pp_.radius_eff.resize(pp_.size());
+  pp_.mass_eff.resize(pp_.size());
+  for (std::size_t k = 0; k < pp_.size(); ++k) set_pair_constants(k);
   build_adjacency();
 }
 
