@@ -17,12 +17,14 @@ out=runs/dashpot
 mkdir -p "$out"
 seeds=("$@")
 ((${#seeds[@]})) || seeds=(2025 1 2 3)
-# The default's interactions' restitutions, in scene order, with their damping coefficient divided by 8.
+# The default's interactions' restitutions, by their index in the scene, with their damping coefficient divided
+# by 8 (an interaction without a restitution is left as it is).
 scaled=$(/usr/bin/python3 - <<'EOF'
-import math, re
-text = open("examples/default.toml").read()
+import math, tomllib
+with open("examples/default.toml", "rb") as f:
+    interactions = tomllib.load(f)["interaction"]
 out = []
-for k, e in enumerate(float(m) for m in re.findall(r"^restitution\s*=\s*([0-9.]+)", text, re.M)):
+for k, e in ((k, float(i["restitution"])) for k, i in enumerate(interactions) if "restitution" in i):
     beta = -math.log(e) / math.sqrt(math.log(e) ** 2 + math.pi ** 2) / 8.0
     out.append(f"interaction[{k}].restitution={math.exp(-math.pi * beta / math.sqrt(1.0 - beta * beta)):.6f}")
 print(" ".join(out))
