@@ -1,0 +1,158 @@
+#!/usr/bin/env python3
+"""Seed 000's second sensor trend at the lab's pace and at speed-up 8 (docs/validation.md, "Sensors").
+
+Seed 000 (its Fig. 9) found the stabilised relative rotation of a sensor growing with its depth in the specimen.
+For every specimen seed with runs in runs/depth_pace/ (scripts/validate_depth_pace.sh: the depth scene
+tests/validation/gyratory_depth.toml, four 12 mm sensors d15, d38, d62, d85 at depths 0.15, 0.38, 0.62, 0.85,
+10 gyrations), the four sensors' stabilised relative rotation from each run's analysis.json:
+  U1  runs/depth_pace/U1_s<seed>   at the lab's pace (speed-up 1)
+  S8  runs/depth_pace/S8_s<seed>   at the scene's speed-up of 8
+The rows are merged into docs/data/depth_pace.csv (a row found again replaces the old one; rows whose runs are not
+here are kept). Per variant it prints the mean and sd at each depth, the least-squares slope of rotation against
+depth per specimen (mean, sd, standard error; in how many specimens it is positive, with the one-sided sign test),
+in how many specimens the rotation grows from each depth to the next, and in how many the top sensor turns least
+of the four. Seed 000's form: above 4 cm from the bottom the rotation falls with height about linearly, below it
+stays at 2.3 deg; each sensor's final height above the bottom plate (analysis.json) is kept in the table to read
+the profile against that. Plots docs/img/depth_pace.png.
+
+  /usr/bin/python3 scripts/depth_pace.py [RUNS_DIR]      (default: runs)
+"""
+import csv
+import json
+import math
+import os
+import statistics as st
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CSV = os.path.join(ROOT, "docs", "data", "depth_pace.csv")
+PNG = os.path.join(ROOT, "docs", "img", "depth_pace.png")
+SENSORS = [("d15", 0.15), ("d38", 0.38), ("d62", 0.62), ("d85", 0.85)]
+COLUMNS = (["specimen_seed", "variant"] + [f"{name}_stabilised_deg" for name, _ in SENSORS] +
+           [f"{name}_height_mm" for name, _ in SENSORS] + ["cycles"])
+VARIANTS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8"}
+
+
+def found_rows(runs):
+    rows = {}
+    folder = os.path.join(runs, "depth_pace")
+    if not os.path.isdir(folder):
+        return rows
+    for name in sorted(os.listdir(folder)):
+        path = os.path.join(folder, name, "analysis.json")
+        variant, _, seed = name.partition("_s")
+        if variant not in VARIANTS or not seed or not os.path.exists(path):
+            continue
+        with open(path) as f:
+            sensors = json.load(f).get("sensors", {})
+        if any(s not in sensors for s, _ in SENSORS):
+            continue
+        row = {"specimen_seed": seed, "variant": variant,
+               "cycles": str(min(sensors[s]["cycles_analysed"] for s, _ in SENSORS))}
+        for s, _ in SENSORS:
+            row[f"{s}_stabilised_deg"] = f"{sensors[s]['stabilised_relative_rotation_deg']:.4f}"
+            row[f"{s}_height_mm"] = f"{sensors[s]['height_final_mm']:.2f}"
+        rows[(seed, variant)] = row
+    return rows
+
+
+def slope(values):
+    """Least-squares slope of the values against the sensors' depths, deg per unit of depth fraction."""
+    xs = [d for _, d in SENSORS]
+    mx, my = st.mean(xs), st.mean(values)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, values)) / sum((x - mx) ** 2 for x in xs)
+
+
+def sign_test_p(k, n):
+    """P(at least k of n) for a fair coin."""
+    return sum(math.comb(n, j) for j in range(k, n + 1)) / 2.0 ** n
+
+
+def seed_key(s):
+    return (0, int(s)) if s.isdigit() and int(s) > 1000 else (1, int(s)) if s.isdigit() else (2, 0)
+
+
+def main():
+    runs = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "runs")
+    rows = {}
+    if os.path.exists(CSV):
+        with open(CSV) as f:
+            for r in csv.DictReader(f):
+                rows[(r["specimen_seed"], r["variant"])] = r
+    new = found_rows(runs)
+    rows.update(new)
+    order = {"U1": 0, "S8": 1}
+    keys = sorted(rows, key=lambda k: (seed_key(k[0]), order.get(k[1], 9)))
+    os.makedirs(os.path.dirname(CSV), exist_ok=True)
+    tmp = CSV + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
+        w.writeheader()
+        for k in keys:
+            w.writerow({c: rows[k][c] for c in COLUMNS})
+    os.replace(tmp, CSV)
+    print(f"{len(new)} rows from {runs}; {len(rows)} in {os.path.relpath(CSV, ROOT)}")
+    series = {}
+    for v in VARIANTS:
+        sel = [rows[k] for k in keys if k[1] == v]
+        if not sel:
+            continue
+        vals = [[float(r[f"{s}_stabilised_deg"]) for s, _ in SENSORS] for r in sel]
+        series[v] = ([r["specimen_seed"] for r in sel], vals)
+        n = len(vals)
+        at = []
+        for q, (s, d) in enumerate(SENSORS):
+            col = [x[q] for x in vals]
+            at.append(f"{d:.2f}: {st.mean(col):.2f}" + (f" +- {st.stdev(col):.2f}" if n > 1 else ""))
+        sl = [slope(x) for x in vals]
+        k = sum(b > 0 for b in sl)
+        line = f"{v}: {n} specimens; by depth {', '.join(at)} deg; slope {st.mean(sl):+.2f}"
+        if n > 1:
+            sd = st.stdev(sl)
+            line += f" +- {sd:.2f} (standard error {sd / math.sqrt(n):.2f})"
+        line += f" deg per unit depth, positive in {k} of {n} (sign test, one-sided p = {sign_test_p(k, n):.3f})"
+        steps = [sum(x[q + 1] > x[q] for x in vals) for q in range(len(SENSORS) - 1)]
+        line += "; grows " + ", ".join(f"{SENSORS[q][1]:.2f}->{SENSORS[q + 1][1]:.2f} in {c}"
+                                        for q, c in enumerate(steps))
+        line += f"; all the way down in {sum(all(x[q + 1] > x[q] for q in range(len(x) - 1)) for x in vals)}"
+        line += f"; the top sensor turns least in {sum(x[0] < min(x[1:]) for x in vals)} of {n}"
+        print(line)
+        for seed, x, r in zip(*series[v], sel):
+            print(f"  {seed}: " + " / ".join(f"{y:.2f}" for y in x) + f" deg, slope {slope(x):+.2f}; heights " +
+                  " / ".join(r.get(f"{s}_height_mm", "?") for s, _ in SENSORS) + " mm")
+    if "U1" in series and "S8" in series:
+        u = dict(zip(series["U1"][0], (slope(x) for x in series["U1"][1])))
+        s = dict(zip(series["S8"][0], (slope(x) for x in series["S8"][1])))
+        both = sorted(set(u) & set(s), key=seed_key)
+        if len(both) > 1:
+            dd = [u[x] - s[x] for x in both]
+            print(f"paired over {len(both)} specimens: slope at U1 minus at S8 {st.mean(dd):+.2f} +- "
+                  f"{st.stdev(dd):.2f} (standard error {st.stdev(dd) / math.sqrt(len(dd)):.2f})")
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("no matplotlib: plot skipped")
+        return
+    if not series:
+        return
+    fig, axes = plt.subplots(1, len(series), figsize=(4 * len(series) + 1, 3.8), sharey=True, squeeze=False)
+    depths = [d for _, d in SENSORS]
+    for ax, (v, (seeds, vals)) in zip(axes[0], series.items()):
+        for seed, x in zip(seeds, vals):
+            ax.plot(depths, x, "o-", alpha=0.45, lw=1, label=f"specimen {seed}")
+        ax.plot(depths, [st.mean(x[q] for x in vals) for q in range(len(depths))], "k-", lw=2.5, label="mean")
+        ax.set_title(f"{VARIANTS[v]}, {len(vals)} specimens", fontsize=9)
+        ax.set_xlabel("sensor depth (fraction of the height from the top)")
+        ax.set_xticks(depths)
+    axes[0][0].set_ylabel("stabilised relative rotation (deg)")
+    axes[0][-1].legend(fontsize=6, loc="upper left")
+    fig.suptitle("Seed 000, Fig. 9: stabilised relative rotation growing with depth?", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(PNG, dpi=120)
+    print(f"plot: {os.path.relpath(PNG, ROOT)}")
+
+
+if __name__ == "__main__":
+    main()

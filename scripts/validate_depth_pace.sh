@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Seed 000's second sensor trend (stabilised relative rotation growing with depth, its Fig. 9) at the lab's pace
+# and at the default's speed-up of 8 (docs/validation.md, "Sensors"): tests/validation/gyratory_depth.toml (four
+# 12 mm sensors at depths 0.15, 0.38, 0.62 and 0.85) for each specimen seed, 10 gyrations each,
+#   U1  at speed-up 1 (each gyration 8 times the steps; about 25 minutes a specimen on one thread)
+#   S8  at the scene's speed-up of 8
+# into runs/depth_pace/{U1,S8}_s<seed>, two runs at a time on one thread each. A run whose summary.json is already
+# there is not redone. Then scripts/depth_pace.py summarises them.
+#   bash scripts/validate_depth_pace.sh [SEED ...]      (default: 2025 2 3 4)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=runs/depth_pace
+mkdir -p "$out"
+seeds=("$@")
+((${#seeds[@]})) || seeds=(2025 2 3 4)
+jobs=()
+for v in U1 S8; do  # the long runs first, so that the short ones fill in at the end
+  for s in "${seeds[@]}"; do
+    d=$out/${v}_s$s
+    [ -f "$d/summary.json" ] && continue
+    jobs+=("$d|${v#?}|$s")
+  done
+done
+run() {  # dir|speed-up|seed
+  IFS='|' read -r d u s <<<"$1"
+  ./build/pavedem run tests/validation/gyratory_depth.toml --out "$d" --set "gyratory.speed_up=$u" \
+    --set gyratory.gyrations=10 --set simulation.seed="$s" --threads 1 >"$d.log" 2>&1 ||
+    echo "$d stopped: see $d.log" >&2
+}
+source scripts/two_at_a_time.sh
+two_at_a_time run ${jobs[@]+"${jobs[@]}"}
+/usr/bin/python3 scripts/depth_pace.py runs
