@@ -235,15 +235,9 @@ void pair_batch(benchmark::State& st, bool hand, bool cached = false) {
               .force = force.data(), .torque_i = ti.data(), .torque_j = tj.data(), .normal_force = fn.data(),
               .stiffness = nullptr, .damping = nullptr, .energy = en.data(), .active = active.data(),
               .dt = w.dt()};
-  std::vector<double> re(m), me(m);
   if (cached) {
-    for (std::size_t k = 0; k < m; ++k) {
-      const std::uint32_t i = ci[k], j = cj[k];
-      re[k] = P.radius[i] * P.radius[j] / (P.radius[i] + P.radius[j]);
-      me[k] = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
-    }
-    b.radius_eff = re.data();
-    b.mass_eff = me.data();
+    b.radius_eff = cs.radius_eff.data();
+    b.mass_eff = cs.mass_eff.data();
   }
   const ContactLaw& law = *w.interactions.laws().at(0);
   detail::set_hand_kernels(hand);

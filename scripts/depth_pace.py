@@ -17,12 +17,13 @@ the profile against that. Plots docs/img/depth_pace.png.
 
   /usr/bin/python3 scripts/depth_pace.py [RUNS_DIR]      (default: runs)
 """
-import csv
 import json
 import math
 import os
 import statistics as st
 import sys
+
+from specimen_tables import merge_table, pyplot, seed_key, sign_test_p
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CSV = os.path.join(ROOT, "docs", "data", "depth_pace.csv")
@@ -63,34 +64,10 @@ def slope(values):
     return sum((x - mx) * (y - my) for x, y in zip(xs, values)) / sum((x - mx) ** 2 for x in xs)
 
 
-def sign_test_p(k, n):
-    """P(at least k of n) for a fair coin."""
-    return sum(math.comb(n, j) for j in range(k, n + 1)) / 2.0 ** n
-
-
-def seed_key(s):
-    return (0, int(s)) if s.isdigit() and int(s) > 1000 else (1, int(s)) if s.isdigit() else (2, 0)
-
-
 def main():
     runs = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "runs")
-    rows = {}
-    if os.path.exists(CSV):
-        with open(CSV) as f:
-            for r in csv.DictReader(f):
-                rows[(r["specimen_seed"], r["variant"])] = r
     new = found_rows(runs)
-    rows.update(new)
-    order = {"U1": 0, "S8": 1}
-    keys = sorted(rows, key=lambda k: (seed_key(k[0]), order.get(k[1], 9)))
-    os.makedirs(os.path.dirname(CSV), exist_ok=True)
-    tmp = CSV + ".tmp"
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
-        w.writeheader()
-        for k in keys:
-            w.writerow({c: rows[k][c] for c in COLUMNS})
-    os.replace(tmp, CSV)
+    rows, keys = merge_table(CSV, COLUMNS, new, {"U1": 0, "S8": 1})
     print(f"{len(new)} rows from {runs}; {len(rows)} in {os.path.relpath(CSV, ROOT)}")
     series = {}
     for v in VARIANTS:
@@ -128,14 +105,8 @@ def main():
             dd = [u[x] - s[x] for x in both]
             print(f"paired over {len(both)} specimens: slope at U1 minus at S8 {st.mean(dd):+.2f} +- "
                   f"{st.stdev(dd):.2f} (standard error {st.stdev(dd) / math.sqrt(len(dd)):.2f})")
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("no matplotlib: plot skipped")
-        return
-    if not series:
+    plt = pyplot()
+    if plt is None or not series:
         return
     fig, axes = plt.subplots(1, len(series), figsize=(4 * len(series) + 1, 3.8), sharey=True, squeeze=False)
     depths = [d for _, d in SENSORS]

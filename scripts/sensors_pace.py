@@ -24,6 +24,8 @@ import os
 import statistics as st
 import sys
 
+from specimen_tables import merge_table, pyplot, seed_key, sign_test_p
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CSV = os.path.join(ROOT, "docs", "data", "sensors_pace.csv")
 PNG = os.path.join(ROOT, "docs", "img", "sensors_pace.png")
@@ -70,7 +72,7 @@ def run_folders(runs):
                     yield name[len(prefix):], variant, os.path.join(folder, name)
 
 
-def merge_gmm(runs, seed_key):
+def merge_gmm(runs):
     """Merges each run's %Gmm per gyration into dashpot.csv; prints D8 - S8 and U1 - S8 at N = 10."""
     rows = {}
     if os.path.exists(GMM_CSV):
@@ -96,33 +98,12 @@ def merge_gmm(runs, seed_key):
             print(f"%Gmm at N = 10, {name}: {st.mean(d):+.2f} +- {st.stdev(d):.2f} over {len(d)} specimens")
 
 
-def sign_test_p(k, n):
-    """P(at least k of n) for a fair coin."""
-    return sum(math.comb(n, j) for j in range(k, n + 1)) / 2.0 ** n
-
-
 def main():
     runs = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "runs")
-    rows = {}
-    if os.path.exists(CSV):
-        with open(CSV) as f:
-            for r in csv.DictReader(f):
-                rows[(r["specimen_seed"], r["variant"])] = r
     new = found_rows(runs)
-    rows.update(new)
-    order = {"U1": 0, "S8": 1, "D8": 2}
-    def seed_key(s):
-        return (0, int(s)) if s.isdigit() and int(s) > 1000 else (1, int(s)) if s.isdigit() else (2, 0)
-    keys = sorted(rows, key=lambda k: (seed_key(k[0]), order.get(k[1], 9)))
-    tmp = CSV + ".tmp"
-    with open(tmp, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS, lineterminator="\n")
-        w.writeheader()
-        for k in keys:
-            w.writerow({c: rows[k][c] for c in COLUMNS})
-    os.replace(tmp, CSV)
+    rows, keys = merge_table(CSV, COLUMNS, new, {"U1": 0, "S8": 1, "D8": 2})
     print(f"{len(new)} rows from {runs}; {len(rows)} in {os.path.relpath(CSV, ROOT)}")
-    merge_gmm(runs, seed_key)
+    merge_gmm(runs)
     stats = {}
     for v in ("U1", "S8", "D8"):
         sel = [rows[k] for k in keys if k[1] == v]
@@ -148,12 +129,8 @@ def main():
             dd = [u[x] - s[x] for x in both]
             print(f"paired over {len(both)} specimens: (lower - upper) at U1 minus at S8 {st.mean(dd):+.2f} +- "
                   f"{st.stdev(dd):.2f} (standard error {st.stdev(dd) / math.sqrt(len(dd)):.2f})")
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("no matplotlib: plot skipped")
+    plt = pyplot()
+    if plt is None:
         return
     fig, ax = plt.subplots(figsize=(7, 3.8))
     for x, (v, label) in enumerate([("U1", "lab's pace (speed-up 1)"), ("S8", "speed-up 8"),

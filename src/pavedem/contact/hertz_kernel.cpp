@@ -91,7 +91,7 @@ template <long kStride, bool kLoads, bool kUniform, int kRoll>
     const double vx = V[3 * i] - V[3 * j] + (ay * nz - az * ny);
     const double vy = V[3 * i + 1] - V[3 * j + 1] + (az * nx - ax * nz);
     const double vz = V[3 * i + 2] - V[3 * j + 2] + (ax * ny - ay * nx);
-    const double reff = ri * rj / rs, meff = M[i] * M[j] / (M[i] + M[j]);
+    const double reff = reduced(ri, rj), meff = reduced(M[i], M[j]);
     const double E = PAVEDEM_ROW(q, kE), G = PAVEDEM_ROW(q, kG), damp = PAVEDEM_ROW(q, kDamp);
     const double a = std::sqrt(reff * ov);
     const double sn = 2.0 * E * a, st = 8.0 * G * a;

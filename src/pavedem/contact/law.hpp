@@ -66,6 +66,10 @@ struct PairBatch {
   const double* mass_eff = nullptr;
 };
 
+/// The reduced value a b / (a + b) of two radii (R*) or masses (m*): the one expression every kernel and the contact
+/// lists use, so that a value kept from a rebuild and one computed in a step are the same bits.
+inline double reduced(double a, double b) { return a * b / (a + b); }
+
 struct Wall;
 
 /// The particle-wall contacts of one step (world/contacts.hpp), for a law's wall loop: contact k is between particle

@@ -39,8 +39,8 @@ inline void pair_loop(const PairBatch& b, std::size_t begin, std::size_t end, do
     const double li = ri - 0.5 * kin.overlap, lj = rj - 0.5 * kin.overlap;  // lever arms to the contact point
     kin.rel_velocity = (b.v[i] + b.omega[i].cross(li * kin.normal)) - (b.v[j] - b.omega[j].cross(lj * kin.normal));
     kin.rel_omega = b.omega[i] - b.omega[j];
-    kin.radius_eff = ri * rj / (ri + rj);
-    kin.mass_eff = b.mass[i] * b.mass[j] / (b.mass[i] + b.mass[j]);
+    kin.radius_eff = reduced(ri, rj);
+    kin.mass_eff = reduced(b.mass[i], b.mass[j]);
     kin.dt = b.dt;
     ContactResult res;
     eval(kin, b.history + k * b.stride, res);

@@ -386,11 +386,9 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
 }
 
 void World::set_pair_constants(std::size_t k) {
-  // As ContactKinematics' radius_eff and mass_eff (pair_kernel.hpp), bit for bit.
   const std::uint32_t i = pp_.i[k], j = pp_.j[k];
-  const Particles& P = particles;
-  pp_.radius_eff[k] = P.radius[i] * P.radius[j] / (P.radius[i] + P.radius[j]);
-  pp_.mass_eff[k] = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+  pp_.radius_eff[k] = reduced(particles.radius[i], particles.radius[j]);
+  pp_.mass_eff[k] = reduced(particles.mass[i], particles.mass[j]);
 }
 
 [[gnu::always_inline]] inline void World::sum_particle(std::size_t p, bool kick) {

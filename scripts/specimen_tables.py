@@ -1,0 +1,49 @@
+"""What the replicate-specimen summaries share (scripts/sensors_pace.py, scripts/depth_pace.py): the order of
+specimen seeds, the one-sided sign test, and the merge of a run's rows into a table under docs/data/ kept across
+machines (a row found again replaces the old one; rows whose runs are not here are kept)."""
+import csv
+import math
+import os
+
+
+def seed_key(s):
+    """Seed 2025 (the main job's) first, then the others by number."""
+    return (0, int(s)) if s.isdigit() and int(s) > 1000 else (1, int(s)) if s.isdigit() else (2, 0)
+
+
+def sign_test_p(k, n):
+    """P(at least k of n) for a fair coin."""
+    return sum(math.comb(n, j) for j in range(k, n + 1)) / 2.0 ** n
+
+
+def merge_table(path, columns, new, order):
+    """Merges `new` ({(seed, variant): row}) into the CSV at `path` (written whole, then renamed into place) and
+    returns (rows, keys): every row by key, and the keys by seed and then by `order` ({variant: rank})."""
+    rows = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            for r in csv.DictReader(f):
+                rows[(r["specimen_seed"], r["variant"])] = r
+    rows.update(new)
+    keys = sorted(rows, key=lambda k: (seed_key(k[0]), order.get(k[1], 9)))
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    tmp = path + ".tmp"
+    with open(tmp, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
+        w.writeheader()
+        for k in keys:
+            w.writerow({c: rows[k][c] for c in columns})
+    os.replace(tmp, path)
+    return rows, keys
+
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend, or None (printed) where matplotlib is missing."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("no matplotlib: plot skipped")
+        return None
+    return plt
