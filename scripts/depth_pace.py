@@ -23,7 +23,7 @@ import os
 import statistics as st
 import sys
 
-from specimen_tables import merge_table, pyplot, seed_key, sign_test_p
+from specimen_tables import merge_table, print_paired, pyplot, seed_key, sign_test_p
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CSV = os.path.join(ROOT, "docs", "data", "depth_pace.csv")
@@ -100,11 +100,7 @@ def main():
     if "U1" in series and "S8" in series:
         u = dict(zip(series["U1"][0], (slope(x) for x in series["U1"][1])))
         s = dict(zip(series["S8"][0], (slope(x) for x in series["S8"][1])))
-        both = sorted(set(u) & set(s), key=seed_key)
-        if len(both) > 1:
-            dd = [u[x] - s[x] for x in both]
-            print(f"paired over {len(both)} specimens: slope at U1 minus at S8 {st.mean(dd):+.2f} +- "
-                  f"{st.stdev(dd):.2f} (standard error {st.stdev(dd) / math.sqrt(len(dd)):.2f})")
+        print_paired(u, s, "slope")
     plt = pyplot()
     if plt is None or not series:
         return

@@ -24,7 +24,7 @@ import os
 import statistics as st
 import sys
 
-from specimen_tables import merge_table, pyplot, seed_key, sign_test_p
+from specimen_tables import merge_table, print_paired, pyplot, seed_key, sign_test_p
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CSV = os.path.join(ROOT, "docs", "data", "sensors_pace.csv")
@@ -124,11 +124,7 @@ def main():
              for r in stats["U1"][0]}
         s = {r["specimen_seed"]: float(r["lower_stabilised_deg"]) - float(r["upper_stabilised_deg"])
              for r in stats["S8"][0]}
-        both = sorted(set(u) & set(s), key=seed_key)
-        if len(both) > 1:
-            dd = [u[x] - s[x] for x in both]
-            print(f"paired over {len(both)} specimens: (lower - upper) at U1 minus at S8 {st.mean(dd):+.2f} +- "
-                  f"{st.stdev(dd):.2f} (standard error {st.stdev(dd) / math.sqrt(len(dd)):.2f})")
+        print_paired(u, s, "(lower - upper)")
     plt = pyplot()
     if plt is None:
         return

@@ -4,6 +4,7 @@ machines (a row found again replaces the old one; rows whose runs are not here a
 import csv
 import math
 import os
+import statistics as st
 
 
 def seed_key(s):
@@ -35,6 +36,15 @@ def merge_table(path, columns, new, order):
             w.writerow({c: rows[k][c] for c in columns})
     os.replace(tmp, path)
     return rows, keys
+
+
+def print_paired(u, s, what):
+    """The difference U1 minus S8 of one value per specimen ({seed: value} each), over the specimens in both."""
+    both = sorted(set(u) & set(s), key=seed_key)
+    if len(both) > 1:
+        dd = [u[x] - s[x] for x in both]
+        print(f"paired over {len(both)} specimens: {what} at U1 minus at S8 {st.mean(dd):+.2f} +- "
+              f"{st.stdev(dd):.2f} (standard error {st.stdev(dd) / math.sqrt(len(dd)):.2f})")
 
 
 def pyplot():

@@ -2,7 +2,7 @@
 # Seed 000's second sensor trend (stabilised relative rotation growing with depth, its Fig. 9) at the lab's pace
 # and at the default's speed-up of 8 (docs/validation.md, "Sensors"): tests/validation/gyratory_depth.toml (four
 # 12 mm sensors at depths 0.15, 0.38, 0.62 and 0.85) for each specimen seed, 10 gyrations each,
-#   U1  at speed-up 1 (each gyration 8 times the steps; about 25 minutes a specimen on one thread)
+#   U1  at speed-up 1 (each gyration 8 times the steps; 15-21 minutes a specimen on one thread)
 #   S8  at the scene's speed-up of 8
 # into runs/depth_pace/{U1,S8}_s<seed>, two runs at a time on one thread each. A run whose summary.json is already
 # there is not redone. Then scripts/depth_pace.py summarises them.
