@@ -7,6 +7,8 @@ tests/validation/gyratory_depth.toml, four 12 mm sensors d15, d38, d62, d85 at d
 10 gyrations), the four sensors' stabilised relative rotation from each run's analysis.json:
   U1  runs/depth_pace/U1_s<seed>   at the lab's pace (speed-up 1)
   S8  runs/depth_pace/S8_s<seed>   at the scene's speed-up of 8
+  B8  runs/depth_pace/B8_s<seed>   at speed-up 8 with Burger's contacts in the mastic
+                                   (`SCENE=depth bash scripts/validate_burgers.sh`)
 The rows are merged into docs/data/depth_pace.csv (a row found again replaces the old one; rows whose runs are not
 here are kept). Per variant it prints the mean and sd at each depth, the least-squares slope of rotation against
 depth per specimen (mean, sd, standard error; in how many specimens it is positive, with the one-sided sign test),
@@ -15,7 +17,11 @@ of the four. Seed 000's form: above 4 cm from the bottom the rotation falls with
 stays at 2.3 deg; each sensor's final height above the bottom plate (analysis.json) is kept in the table to read
 the profile against that. Plots docs/img/depth_pace.png.
 
-  /usr/bin/python3 scripts/depth_pace.py [RUNS_DIR]      (default: runs)
+  /usr/bin/python3 scripts/depth_pace.py [full|upper] [RUNS_DIR]      (default: full runs)
+
+The series `upper` (runs/depth_upper: sensors u10, u20, u30, u40 at depths 0.10 to 0.40, all ending above 4 cm)
+tests the part of seed 000's profile above 4 cm; it is written to docs/data/depth_upper.csv and
+docs/img/depth_upper.png.
 """
 import json
 import math
@@ -26,17 +32,29 @@ import sys
 from specimen_tables import merge_table, print_paired, pyplot, seed_key, sign_test_p
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CSV = os.path.join(ROOT, "docs", "data", "depth_pace.csv")
-PNG = os.path.join(ROOT, "docs", "img", "depth_pace.png")
-SENSORS = [("d15", 0.15), ("d38", 0.38), ("d62", 0.62), ("d85", 0.85)]
-COLUMNS = (["specimen_seed", "variant"] + [f"{name}_stabilised_deg" for name, _ in SENSORS] +
-           [f"{name}_height_mm" for name, _ in SENSORS] + ["cycles"])
-VARIANTS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8"}
+# Per series (scripts/depth_series.sh): the run folder under RUNS_DIR, which is also the name of the CSV and PNG,
+# and the sensors with their depths.
+SERIES = {"full": ("depth_pace", [("d15", 0.15), ("d38", 0.38), ("d62", 0.62), ("d85", 0.85)]),
+          "upper": ("depth_upper", [("u10", 0.10), ("u20", 0.20), ("u30", 0.30), ("u40", 0.40)])}
+
+
+def use_series(name):
+    """Sets the module's FOLDER, CSV, PNG, SENSORS and COLUMNS to those of one series."""
+    global FOLDER, CSV, PNG, SENSORS, COLUMNS
+    FOLDER, SENSORS = SERIES[name]
+    CSV = os.path.join(ROOT, "docs", "data", f"{FOLDER}.csv")
+    PNG = os.path.join(ROOT, "docs", "img", f"{FOLDER}.png")
+    COLUMNS = (["specimen_seed", "variant"] + [f"{s}_stabilised_deg" for s, _ in SENSORS] +
+               [f"{s}_height_mm" for s, _ in SENSORS] + ["cycles"])
+
+
+use_series("full")
+VARIANTS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8", "B8": "speed-up 8, Burger's mastic"}
 
 
 def found_rows(runs):
     rows = {}
-    folder = os.path.join(runs, "depth_pace")
+    folder = os.path.join(runs, FOLDER)
     if not os.path.isdir(folder):
         return rows
     for name in sorted(os.listdir(folder)):
@@ -65,9 +83,12 @@ def slope(values):
 
 
 def main():
-    runs = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "runs")
+    args = sys.argv[1:]
+    if args and args[0] in SERIES:
+        use_series(args.pop(0))
+    runs = args[0] if args else os.path.join(ROOT, "runs")
     new = found_rows(runs)
-    rows, keys = merge_table(CSV, COLUMNS, new, {"U1": 0, "S8": 1})
+    rows, keys = merge_table(CSV, COLUMNS, new, {v: k for k, v in enumerate(VARIANTS)})
     print(f"{len(new)} rows from {runs}; {len(rows)} in {os.path.relpath(CSV, ROOT)}")
     series = {}
     for v in VARIANTS:
@@ -97,22 +118,31 @@ def main():
         for seed, x, r in zip(*series[v], sel):
             print(f"  {seed}: " + " / ".join(f"{y:.2f}" for y in x) + f" deg, slope {slope(x):+.2f}; heights " +
                   " / ".join(r.get(f"{s}_height_mm", "?") for s, _ in SENSORS) + " mm")
-    if "U1" in series and "S8" in series:
-        u = dict(zip(series["U1"][0], (slope(x) for x in series["U1"][1])))
-        s = dict(zip(series["S8"][0], (slope(x) for x in series["S8"][1])))
-        print_paired(u, s, "slope")
+    slopes = {v: dict(zip(seeds, (slope(x) for x in vals))) for v, (seeds, vals) in series.items()}
+    for v in ("U1", "B8"):
+        if v in slopes and "S8" in slopes:
+            print_paired(slopes[v], slopes["S8"], "slope", (v, "S8"))
     plt = pyplot()
     if plt is None or not series:
         return
     fig, axes = plt.subplots(1, len(series), figsize=(4 * len(series) + 1, 3.8), sharey=True, squeeze=False)
     depths = [d for _, d in SENSORS]
+    # A sensor that rolls freely (one turned 123 deg per cycle) would squash the others: the axis stops at 1.15
+    # times the largest value within 5 times the median, and a value above is drawn at the edge and labelled.
+    every = [y for _, vals in series.values() for x in vals for y in x]
+    top = 1.15 * max(y for y in every if y <= 5 * st.median(every))
     for ax, (v, (seeds, vals)) in zip(axes[0], series.items()):
         for seed, x in zip(seeds, vals):
-            ax.plot(depths, x, "o-", alpha=0.45, lw=1, label=f"specimen {seed}")
-        ax.plot(depths, [st.mean(x[q] for x in vals) for q in range(len(depths))], "k-", lw=2.5, label="mean")
+            line, = ax.plot(depths, [min(y, top) for y in x], "o-", alpha=0.45, lw=1, label=f"specimen {seed}")
+            for d, y in zip(depths, x):
+                if y > top:
+                    ax.annotate(f"{y:.0f} deg, off the scale", (d, top), xytext=(4, -10), textcoords="offset points",
+                                fontsize=6, color=line.get_color())
+        ax.plot(depths, [st.median(x[q] for x in vals) for q in range(len(depths))], "k-", lw=2.5, label="median")
         ax.set_title(f"{VARIANTS[v]}, {len(vals)} specimens", fontsize=9)
         ax.set_xlabel("sensor depth (fraction of the height from the top)")
         ax.set_xticks(depths)
+        ax.set_ylim(0.0, top)
     axes[0][0].set_ylabel("stabilised relative rotation (deg)")
     axes[0][-1].legend(fontsize=6, loc="upper left")
     fig.suptitle("Seed 000, Fig. 9: stabilised relative rotation growing with depth?", fontsize=10)

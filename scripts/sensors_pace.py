@@ -6,14 +6,16 @@ first cycle's, from each run's analysis.json (written by `pavedem run`):
   U1  runs/validate_scaling/U1_s<seed>  the built-in default at the lab's pace (speed-up 1), 10 gyrations
   S8  runs/dashpot/S8_s<seed>           the same at the default's speed-up of 8, 10 gyrations
   D8  runs/dashpot/D8_s<seed>           speed-up 8 with an eighth of the contact damping (validate_dashpot.sh)
+  B8  runs/burgers/B8_s<seed>           speed-up 8 with Burger's contacts in the mastic (validate_burgers.sh)
+  V8  runs/burgers/V8_s<seed>           B8 with the mastic's viscosities / 8 (VARIANT=V8 validate_burgers.sh)
 The rows are merged into docs/data/sensors_pace.csv (a row found again replaces the old one; rows whose runs are
 not here are kept), then per variant: the mean of each sensor, the lower minus the upper sensor (mean, sd, its
 standard error, a paired t), in how many specimens the upper turns less, and the chance of at least that many
 under a fair coin (one-sided sign test). Plots docs/img/sensors_pace.png. The same runs' %Gmm per gyration are
-merged into docs/data/dashpot.csv likewise, and D8 - S8 and U1 - S8 at N = 10 printed.
+merged into docs/data/dashpot.csv likewise, and each variant minus S8 at N = 10 printed.
 
-The runs: `VARIANTS=U1 bash scripts/validate_density_scaling.sh SEED ...` and `bash scripts/validate_dashpot.sh
-SEED ...` (or `pavedem run --set simulation.seed=SEED --set gyratory.gyrations=10` for S8).
+The runs: `VARIANTS=U1 bash scripts/validate_density_scaling.sh SEED ...`, `bash scripts/validate_dashpot.sh
+SEED ...` and `bash scripts/validate_burgers.sh SEED ...` (or `pavedem run --set simulation.seed=SEED --set gyratory.gyrations=10` for S8).
 
   /usr/bin/python3 scripts/sensors_pace.py [RUNS_DIR]      (default: runs)
 """
@@ -32,7 +34,11 @@ PNG = os.path.join(ROOT, "docs", "img", "sensors_pace.png")
 GMM_CSV = os.path.join(ROOT, "docs", "data", "dashpot.csv")
 COLUMNS = ["specimen_seed", "variant", "upper_stabilised_deg", "lower_stabilised_deg", "upper_first_deg",
            "lower_first_deg", "cycles"]
-FOLDERS = {"U1": ("validate_scaling", "U1_s"), "S8": ("dashpot", "S8_s"), "D8": ("dashpot", "D8_s")}
+FOLDERS = {"U1": ("validate_scaling", "U1_s"), "S8": ("dashpot", "S8_s"), "D8": ("dashpot", "D8_s"),
+           "B8": ("burgers", "B8_s"), "V8": ("burgers", "V8_s")}
+ORDER = {"U1": 0, "S8": 1, "D8": 2, "B8": 3, "V8": 4}
+LABELS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8", "D8": "speed-up 8, damping / 8",
+          "B8": "speed-up 8, Burger's mastic", "V8": "B8, mastic viscosities / 8"}
 
 
 def found_rows(runs):
@@ -82,7 +88,7 @@ def merge_gmm(runs):
     for seed, variant, folder in run_folders(runs):
         with open(os.path.join(folder, "gyrations.csv")) as f:
             rows[(seed, variant)] = {int(r["gyration"]): r["gmm_percent"] for r in csv.DictReader(f)}
-    order = {"S8": 0, "D8": 1, "U1": 2}
+    order = {"S8": 0, "D8": 1, "U1": 2, "B8": 3, "V8": 4}
     tmp = GMM_CSV + ".tmp"
     with open(tmp, "w") as f:
         f.write("specimen_seed,variant,gyration,gmm_percent\n")
@@ -91,7 +97,7 @@ def merge_gmm(runs):
                 f.write(f"{key[0]},{key[1]},{g},{rows[key][g]}\n")
     os.replace(tmp, GMM_CSV)
     seeds = sorted({k[0] for k in rows}, key=seed_key)
-    for name, v in (("D8 - S8", "D8"), ("U1 - S8", "U1")):
+    for name, v in ((f"{v} - S8", v) for v in ("D8", "U1", "B8", "V8")):
         d = [float(rows[(s, v)][10]) - float(rows[(s, "S8")][10]) for s in seeds
              if 10 in rows.get((s, v), {}) and 10 in rows.get((s, "S8"), {})]
         if len(d) > 1:
@@ -101,11 +107,11 @@ def merge_gmm(runs):
 def main():
     runs = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "runs")
     new = found_rows(runs)
-    rows, keys = merge_table(CSV, COLUMNS, new, {"U1": 0, "S8": 1, "D8": 2})
+    rows, keys = merge_table(CSV, COLUMNS, new, ORDER)
     print(f"{len(new)} rows from {runs}; {len(rows)} in {os.path.relpath(CSV, ROOT)}")
     merge_gmm(runs)
     stats = {}
-    for v in ("U1", "S8", "D8"):
+    for v in ORDER:
         sel = [rows[k] for k in keys if k[1] == v]
         if not sel:
             continue
@@ -119,31 +125,30 @@ def main():
         print(f"{v}: {n} specimens, upper {st.mean(up):.2f} deg, lower {st.mean(lo):.2f} deg; lower - upper "
               f"{st.mean(d):+.2f} +- {sd:.2f} (standard error {se:.2f}, t = {st.mean(d) / se:.2f}); the upper "
               f"turns less in {k} of {n} (sign test, one-sided p = {sign_test_p(k, n):.3f})")
-    if "U1" in stats and "S8" in stats:
-        u = {r["specimen_seed"]: float(r["lower_stabilised_deg"]) - float(r["upper_stabilised_deg"])
-             for r in stats["U1"][0]}
-        s = {r["specimen_seed"]: float(r["lower_stabilised_deg"]) - float(r["upper_stabilised_deg"])
-             for r in stats["S8"][0]}
-        print_paired(u, s, "(lower - upper)")
+    diff = {v: {r["specimen_seed"]: float(r["lower_stabilised_deg"]) - float(r["upper_stabilised_deg"])
+                for r in stats[v][0]} for v in stats}
+    for v in ("U1", "B8", "V8"):
+        if v in diff and "S8" in diff:
+            print_paired(diff[v], diff["S8"], "(lower - upper)", (v, "S8"))
     plt = pyplot()
     if plt is None:
         return
-    fig, ax = plt.subplots(figsize=(7, 3.8))
-    for x, (v, label) in enumerate([("U1", "lab's pace (speed-up 1)"), ("S8", "speed-up 8"),
-                                    ("D8", "speed-up 8, damping / 8")]):
+    fig, ax = plt.subplots(figsize=(8, 4.6))
+    for x, v in enumerate(ORDER):
         if v not in stats:
             continue
+        label = LABELS[v]
         d = stats[v][3]
         ax.scatter([x] * len(d), d, alpha=0.7, label=f"{label}: {sum(y > 0 for y in d)} of {len(d)} above 0")
         m = st.mean(d)
         se = st.stdev(d) / math.sqrt(len(d)) if len(d) > 1 else 0.0
         ax.errorbar([x + 0.15], [m], yerr=[se], fmt="k_", capsize=4)
     ax.axhline(0.0, color="grey", lw=0.8)
-    ax.set_xticks(range(3), ["U1", "S8", "D8"])
+    ax.set_xticks(range(len(ORDER)), list(ORDER))
     ax.set_ylabel("lower minus upper sensor,\nstabilised relative rotation (deg)")
     ax.set_title("Seed 000, 3.1: the upper sensor turns less (above 0); mean +- standard error in black",
                  fontsize=9)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3)
     fig.tight_layout()
     fig.savefig(PNG, dpi=120)
     print(f"plot: {os.path.relpath(PNG, ROOT)}")

@@ -38,12 +38,13 @@ def merge_table(path, columns, new, order):
     return rows, keys
 
 
-def print_paired(u, s, what):
-    """The difference U1 minus S8 of one value per specimen ({seed: value} each), over the specimens in both."""
+def print_paired(u, s, what, names=("U1", "S8")):
+    """The difference u minus s of one value per specimen ({seed: value} each), over the specimens in both;
+    names: the two variants' names, for the printout."""
     both = sorted(set(u) & set(s), key=seed_key)
     if len(both) > 1:
         dd = [u[x] - s[x] for x in both]
-        print(f"paired over {len(both)} specimens: {what} at U1 minus at S8 {st.mean(dd):+.2f} +- "
+        print(f"paired over {len(both)} specimens: {what} at {names[0]} minus at {names[1]} {st.mean(dd):+.2f} +- "
               f"{st.stdev(dd):.2f} (standard error {st.stdev(dd) / math.sqrt(len(dd)):.2f})")
 
 

@@ -5,16 +5,19 @@
 #   U1  at speed-up 1 (each gyration 8 times the steps; 15-21 minutes a specimen on one thread)
 #   S8  at the scene's speed-up of 8
 # into runs/depth_pace/{U1,S8}_s<seed>, two runs at a time on one thread each. A run whose summary.json is already
-# there is not redone. Then scripts/depth_pace.py summarises them.
-#   bash scripts/validate_depth_pace.sh [SEED ...]      (default: 2025 2 3 4)
+# there is not redone. Then scripts/depth_pace.py summarises them. SERIES=upper puts the sensors at depths 0.10 to
+# 0.40 instead (scripts/depth_series.sh), into runs/depth_upper; VARIANTS="S8" runs speed-up 8 alone.
+#   SERIES=full VARIANTS="U1 S8" bash scripts/validate_depth_pace.sh [SEED ...]      (default: 2025 2 3 4)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=runs/depth_pace
+source scripts/depth_series.sh
+depth_series "${SERIES:=full}"
+out=$series_out
 mkdir -p "$out"
 seeds=("$@")
 ((${#seeds[@]})) || seeds=(2025 2 3 4)
 jobs=()
-for v in U1 S8; do  # the long runs first, so that the short ones fill in at the end
+for v in ${VARIANTS:-U1 S8}; do  # the long runs first, so that the short ones fill in at the end
   for s in "${seeds[@]}"; do
     d=$out/${v}_s$s
     [ -f "$d/summary.json" ] && continue
@@ -24,9 +27,9 @@ done
 run() {  # dir|speed-up|seed
   IFS='|' read -r d u s <<<"$1"
   ./build/pavedem run tests/validation/gyratory_depth.toml --out "$d" --set "gyratory.speed_up=$u" \
-    --set gyratory.gyrations=10 --set simulation.seed="$s" --threads 1 >"$d.log" 2>&1 ||
+    --set gyratory.gyrations=10 --set simulation.seed="$s" ${series_sets[@]+"${series_sets[@]}"} --threads 1 >"$d.log" 2>&1 ||
     echo "$d stopped: see $d.log" >&2
 }
 source scripts/two_at_a_time.sh
 two_at_a_time run ${jobs[@]+"${jobs[@]}"}
-/usr/bin/python3 scripts/depth_pace.py runs
+/usr/bin/python3 scripts/depth_pace.py "$SERIES" runs

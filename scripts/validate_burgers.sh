@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# Seed 000's sensor trend with Burger's contacts in the mastic (docs/validation.md, "Sensors"): the built-in
+# default with every contact that involves the mastic (stone-mastic, mastic-mastic, mastic-steel) given Burger's
+# law, the stones' own contacts left Hertz-Mindlin with rolling resistance, as in DEM models of asphalt that keep
+# the skeleton elastic and the mastic viscoelastic. Burger's values: seed 004's Table 1 (mid value, 150 C; the
+# macro form, K = E L and C = eta L with L = 2 R*), every modulus and viscosity times FACTOR (default 5, so the
+# relaxation times stay the seed's: eta1/E1 = 56 s, eta2/E2 = 0.21 s). At the seed's own values (FACTOR 1) and at 2
+# the mastic balls cannot carry the ram's 600 kPa (a ball overlapped by more than half its radius, the run stops).
+# VARIANT=B8 (default) keeps those viscosities; VARIANT=V8 divides both by the scene's speed-up (8), so that the
+# mastic creeps and relaxes as much per gyration as at the lab's pace (what D8 of validate_dashpot.sh does for the
+# Hertz-Mindlin dashpots). The time step: 0.4 of the critical one (`simulation.dt_safety`), 5.2e-6 s at FACTOR 5,
+# against the Hertz-Mindlin default's 9.4e-6.
+# For each specimen seed 10 gyrations at speed-up 8, one thread each, two runs at a time (a run whose summary.json
+# is there is not redone), of one of two scenes:
+#   SCENE=default  the built-in default's two sensors (default seeds: the twelve of runs/dashpot), into
+#                  runs/burgers/<VARIANT>_s<seed>; `/usr/bin/python3 scripts/sensors_pace.py` tabulates them with the
+#                  Hertz-Mindlin variants. About 4 minutes a specimen.
+#   SCENE=depth    tests/validation/gyratory_depth.toml's four sensors (default seeds: the eight of
+#                  runs/depth_pace), into runs/depth_pace/<VARIANT>_s<seed>; `/usr/bin/python3 scripts/depth_pace.py`.
+#   SCENE=upper    the same scene with its sensors at depths 0.10 to 0.40 (scripts/depth_series.sh), into
+#                  runs/depth_upper/<VARIANT>_s<seed>; `/usr/bin/python3 scripts/depth_pace.py upper`.
+#   SCENE=default VARIANT=B8 FACTOR=5 bash scripts/validate_burgers.sh [SEED ...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mkdir -p runs/burgers
+seeds=("$@")
+source scripts/depth_series.sh
+series_sets=()
+case ${SCENE:=default} in
+  default) src=examples/default.toml out=runs/burgers
+    ((${#seeds[@]})) || seeds=(2025 1 2 3 4 5 6 7 8 11 12 13) ;;
+  depth | upper) src=tests/validation/gyratory_depth.toml
+    depth_series "$([ "$SCENE" = depth ] && echo full || echo upper)"
+    out=$series_out
+    ((${#seeds[@]})) || seeds=(2025 2 3 4 5 6 7 8) ;;
+  *) echo "SCENE must be default, depth or upper, not '$SCENE'" >&2; exit 2 ;;
+esac
+case ${VARIANT:=B8} in B8 | V8) ;; *) echo "VARIANT must be B8 or V8, not '$VARIANT'" >&2; exit 2 ;; esac
+mkdir -p "$out"
+scene=runs/burgers/scene_${SCENE}_$VARIANT.toml
+FACTOR=${FACTOR:-5} VARIANT=$VARIANT /usr/bin/python3 - "$src" "$scene" <<'EOF'
+import os, sys, tomllib
+src, dst = sys.argv[1], sys.argv[2]
+factor = float(os.environ["FACTOR"])
+E1, ETA1, E2, ETA2 = 21.025e6, 1170.580e6, 22.261e6, 4.622e6  # Pa, Pa s: seed 004, Table 1, mid value
+text = open(src).read()
+head, *blocks = text.split("[[interaction]]")
+scene = tomllib.loads(text)
+laws = scene["interaction"]
+if os.environ["VARIANT"] == "V8":  # the lab's creep per gyration at the scene's speed-up
+    ETA1, ETA2 = ETA1 / scene["gyratory"]["speed_up"], ETA2 / scene["gyratory"]["speed_up"]
+assert len(laws) == len(blocks), "one [[interaction]] table per block"
+out = [head]
+for law, block in zip(laws, blocks):
+    if "mastic" in law["materials"]:
+        keep = [l for l in block.split("\n") if not l.split("=")[0].strip() in ("model", "restitution")]
+        block = "\n".join(keep[:2] + [
+            'model = "burgers"',
+            f"maxwell_modulus = {E1 * factor:.6g}", f"maxwell_viscosity = {ETA1 * factor:.6g}",
+            f"kelvin_modulus = {E2 * factor:.6g}", f"kelvin_viscosity = {ETA2 * factor:.6g}",
+            "mastic_poisson_ratio = 0.35"] + keep[2:])
+    out.append(block)
+with open(dst, "w") as f:
+    f.write(f"# {src} with Burger's mastic (scripts/validate_burgers.sh, FACTOR {factor:g}, "
+            f"{os.environ['VARIANT']})\n")
+    f.write("[[interaction]]".join(out))
+EOF
+./build/pavedem check "$scene" --set simulation.dt_safety=0.4 ${series_sets[@]+"${series_sets[@]}"} |
+  grep -E "interaction|sensor |time step" | sed 's/^/  /'
+run() {  # seed
+  local d=$out/${VARIANT}_s$1
+  [ -f "$d/summary.json" ] && return
+  ./build/pavedem run "$scene" --out "$d" --set simulation.seed="$1" --set gyratory.gyrations=10 \
+    --set simulation.dt_safety=0.4 ${series_sets[@]+"${series_sets[@]}"} --threads 1 >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
+}
+source scripts/two_at_a_time.sh
+two_at_a_time run "${seeds[@]}"
