@@ -9,6 +9,7 @@ tests/validation/gyratory_depth.toml, four 12 mm sensors d15, d38, d62, d85 at d
   S8  runs/depth_pace/S8_s<seed>   at the scene's speed-up of 8
   B8  runs/depth_pace/B8_s<seed>   at speed-up 8 with Burger's contacts in the mastic
                                    (`SCENE=depth bash scripts/validate_burgers.sh`)
+  V8  runs/depth_pace/V8_s<seed>   B8 with the mastic's viscosities / 8 (`VARIANT=V8 ...`; none run yet)
 The rows are merged into docs/data/depth_pace.csv (a row found again replaces the old one; rows whose runs are not
 here are kept). Per variant it prints the mean and sd at each depth, the least-squares slope of rotation against
 depth per specimen (mean, sd, standard error; in how many specimens it is positive, with the one-sided sign test),
@@ -49,7 +50,8 @@ def use_series(name):
 
 
 use_series("full")
-VARIANTS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8", "B8": "speed-up 8, Burger's mastic"}
+VARIANTS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8", "B8": "speed-up 8, Burger's mastic",
+            "V8": "B8, mastic viscosities / 8"}
 
 
 def found_rows(runs):

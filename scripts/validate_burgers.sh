@@ -71,7 +71,8 @@ run() {  # seed
   local d=$out/${VARIANT}_s$1
   [ -f "$d/summary.json" ] && return
   ./build/pavedem run "$scene" --out "$d" --set simulation.seed="$1" --set gyratory.gyrations=10 \
-    --set simulation.dt_safety=0.4 ${series_sets[@]+"${series_sets[@]}"} --threads 1 >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
+    --set simulation.dt_safety=0.4 ${series_sets[@]+"${series_sets[@]}"} --threads 1 >"$d.log" 2>&1 ||
+    echo "$d stopped: see $d.log" >&2
 }
 source scripts/two_at_a_time.sh
 two_at_a_time run "${seeds[@]}"

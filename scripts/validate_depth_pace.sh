@@ -18,6 +18,7 @@ seeds=("$@")
 ((${#seeds[@]})) || seeds=(2025 2 3 4)
 jobs=()
 for v in ${VARIANTS:-U1 S8}; do  # the long runs first, so that the short ones fill in at the end
+  case $v in U1 | S8) ;; *) echo "VARIANTS may hold U1 and S8, not '$v'" >&2; exit 2 ;; esac
   for s in "${seeds[@]}"; do
     d=$out/${v}_s$s
     [ -f "$d/summary.json" ] && continue
@@ -27,8 +28,8 @@ done
 run() {  # dir|speed-up|seed
   IFS='|' read -r d u s <<<"$1"
   ./build/pavedem run tests/validation/gyratory_depth.toml --out "$d" --set "gyratory.speed_up=$u" \
-    --set gyratory.gyrations=10 --set simulation.seed="$s" ${series_sets[@]+"${series_sets[@]}"} --threads 1 >"$d.log" 2>&1 ||
-    echo "$d stopped: see $d.log" >&2
+    --set gyratory.gyrations=10 --set simulation.seed="$s" ${series_sets[@]+"${series_sets[@]}"} --threads 1 \
+    >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
 }
 source scripts/two_at_a_time.sh
 two_at_a_time run ${jobs[@]+"${jobs[@]}"}
