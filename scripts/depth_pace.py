@@ -20,8 +20,8 @@ the profile against that. Plots docs/img/depth_pace.png.
 
   /usr/bin/python3 scripts/depth_pace.py [full|upper] [RUNS_DIR]      (default: full runs)
 
-The series `upper` (runs/depth_upper: sensors u10, u20, u30, u40 at depths 0.10 to 0.40, all ending above 4 cm)
-tests the part of seed 000's profile above 4 cm; it is written to docs/data/depth_upper.csv and
+The series `upper` (runs/depth_upper: sensors u10, u20, u30, u40 at depths 0.10 to 0.40, in the upper part of the
+specimen) tests the part of seed 000's profile above 4 cm; it is written to docs/data/depth_upper.csv and
 docs/img/depth_upper.png.
 """
 import json
@@ -121,7 +121,7 @@ def main():
             print(f"  {seed}: " + " / ".join(f"{y:.2f}" for y in x) + f" deg, slope {slope(x):+.2f}; heights " +
                   " / ".join(r.get(f"{s}_height_mm", "?") for s, _ in SENSORS) + " mm")
     slopes = {v: dict(zip(seeds, (slope(x) for x in vals))) for v, (seeds, vals) in series.items()}
-    for v in ("U1", "B8"):
+    for v in ("U1", "B8", "V8"):
         if v in slopes and "S8" in slopes:
             print_paired(slopes[v], slopes["S8"], "slope", (v, "S8"))
     plt = pyplot()

@@ -15,7 +15,8 @@ under a fair coin (one-sided sign test). Plots docs/img/sensors_pace.png. The sa
 merged into docs/data/dashpot.csv likewise, and each variant minus S8 at N = 10 printed.
 
 The runs: `VARIANTS=U1 bash scripts/validate_density_scaling.sh SEED ...`, `bash scripts/validate_dashpot.sh
-SEED ...` and `bash scripts/validate_burgers.sh SEED ...` (or `pavedem run --set simulation.seed=SEED --set gyratory.gyrations=10` for S8).
+SEED ...` and `bash scripts/validate_burgers.sh SEED ...` (or `pavedem run --set simulation.seed=SEED --set
+gyratory.gyrations=10` for S8).
 
   /usr/bin/python3 scripts/sensors_pace.py [RUNS_DIR]      (default: runs)
 """
