@@ -33,8 +33,8 @@ import sys
 from specimen_tables import merge_table, print_paired, pyplot, seed_key, sign_test_p
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-# Per series (scripts/depth_series.sh): the run folder under RUNS_DIR, which is also the name of the CSV and PNG,
-# and the sensors with their depths.
+# Per series (as scripts/depth_series.sh sets them up: change both together): the run folder under RUNS_DIR, which
+# is also the name of the CSV and PNG, and the sensors with their depths.
 SERIES = {"full": ("depth_pace", [("d15", 0.15), ("d38", 0.38), ("d62", 0.62), ("d85", 0.85)]),
           "upper": ("depth_upper", [("u10", 0.10), ("u20", 0.20), ("u30", 0.30), ("u40", 0.40)])}
 

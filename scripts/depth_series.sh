@@ -1,8 +1,9 @@
 # Sourced by validate_depth_pace.sh and validate_burgers.sh: the sensor series of the depth scene
 # tests/validation/gyratory_depth.toml (four 12 mm sensors round the axis, 25 mm off it, at four angles).
 #   depth_series full    its own sensors d15, d38, d62, d85 at depths 0.15 to 0.85, into runs/depth_pace
-#   depth_series upper   sensors u10, u20, u30, u40 at depths 0.10 to 0.40 (all ending above 4 cm from the bottom
-#                        plate, where seed 000 saw the rotation fall with height), into runs/depth_upper
+#   depth_series upper   sensors u10, u20, u30, u40 at depths 0.10 to 0.40 (the specimen's upper part, where seed
+#                        000 saw the rotation fall with height above 4 cm), into runs/depth_upper
+# scripts/depth_pace.py names the same series' folders and sensors (its SERIES): change both together.
 # It sets series_out (the run folder) and series_sets (the pavedem --set arguments).
 depth_series() {
   series_sets=()

@@ -30,7 +30,7 @@ case ${SCENE:=default} in
   default) src=examples/default.toml out=runs/burgers
     ((${#seeds[@]})) || seeds=(2025 1 2 3 4 5 6 7 8 11 12 13) ;;
   depth | upper) src=tests/validation/gyratory_depth.toml
-    depth_series "$([ "$SCENE" = depth ] && echo full || echo upper)"
+    if [ "$SCENE" = depth ]; then depth_series full; else depth_series upper; fi
     out=$series_out
     ((${#seeds[@]})) || seeds=(2025 2 3 4 5 6 7 8) ;;
   *) echo "SCENE must be default, depth or upper, not '$SCENE'" >&2; exit 2 ;;
