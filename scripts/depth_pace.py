@@ -18,11 +18,13 @@ of the four. Seed 000's form: above 4 cm from the bottom the rotation falls with
 stays at 2.3 deg; each sensor's final height above the bottom plate (analysis.json) is kept in the table to read
 the profile against that. Plots docs/img/depth_pace.png.
 
-  /usr/bin/python3 scripts/depth_pace.py [full|upper] [RUNS_DIR]      (default: full runs)
+  /usr/bin/python3 scripts/depth_pace.py [full|upper|clear] [RUNS_DIR]      (default: full runs)
 
 The series `upper` (runs/depth_upper: sensors u10, u20, u30, u40 at depths 0.10 to 0.40, in the upper part of the
 specimen) tests the part of seed 000's profile above 4 cm; it is written to docs/data/depth_upper.csv and
-docs/img/depth_upper.png.
+docs/img/depth_upper.png. The series `clear` (runs/depth_clear: c15, c23, c32, c40 at depths 0.15 to 0.40) is the
+upper part again with its top sensor low enough to stay clear of the ram (u10 ended against it), on fresh specimen
+seeds: it tests the lead the two series above gave after the fact (docs/data/depth_clear.csv, docs/img/depth_clear.png).
 """
 import json
 import math
@@ -36,7 +38,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Per series (as scripts/depth_series.sh sets them up: change both together): the run folder under RUNS_DIR, which
 # is also the name of the CSV and PNG, and the sensors with their depths.
 SERIES = {"full": ("depth_pace", [("d15", 0.15), ("d38", 0.38), ("d62", 0.62), ("d85", 0.85)]),
-          "upper": ("depth_upper", [("u10", 0.10), ("u20", 0.20), ("u30", 0.30), ("u40", 0.40)])}
+          "upper": ("depth_upper", [("u10", 0.10), ("u20", 0.20), ("u30", 0.30), ("u40", 0.40)]),
+          "clear": ("depth_clear", [("c15", 0.15), ("c23", 0.23), ("c32", 0.32), ("c40", 0.40)])}
 
 
 def use_series(name):

@@ -3,20 +3,21 @@
 #   depth_series full    its own sensors d15, d38, d62, d85 at depths 0.15 to 0.85, into runs/depth_pace
 #   depth_series upper   sensors u10, u20, u30, u40 at depths 0.10 to 0.40 (the specimen's upper part, where seed
 #                        000 saw the rotation fall with height above 4 cm), into runs/depth_upper
+#   depth_series clear   sensors c15, c23, c32, c40 at depths 0.15 to 0.40: the upper part again, its top sensor
+#                        lower than u10 so that it stays clear of the ram (u10 ended against it in 15 of 16
+#                        specimens), into runs/depth_clear
 # scripts/depth_pace.py names the same series' folders and sensors (its SERIES): change both together.
 # It sets series_out (the run folder) and series_sets (the pavedem --set arguments).
 depth_series() {
   series_sets=()
+  local k names depths
   case $1 in
-    full) series_out=runs/depth_pace ;;
-    upper)
-      series_out=runs/depth_upper
-      local k d
-      for k in 0 1 2 3; do
-        d=$((k + 1))0
-        series_sets+=(--set "sensor[$k].name=u$d" --set "sensor[$k].depth=0.$d")
-      done
-      ;;
-    *) echo "SERIES must be full or upper, not '$1'" >&2; return 2 ;;
+    full) series_out=runs/depth_pace; return ;;
+    upper) series_out=runs/depth_upper names=(u10 u20 u30 u40) depths=(0.10 0.20 0.30 0.40) ;;
+    clear) series_out=runs/depth_clear names=(c15 c23 c32 c40) depths=(0.15 0.23 0.32 0.40) ;;
+    *) echo "SERIES must be full, upper or clear, not '$1'" >&2; return 2 ;;
   esac
+  for k in 0 1 2 3; do
+    series_sets+=(--set "sensor[$k].name=${names[k]}" --set "sensor[$k].depth=${depths[k]}")
+  done
 }

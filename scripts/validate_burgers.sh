@@ -19,6 +19,8 @@
 #                  runs/depth_pace), into runs/depth_pace/<VARIANT>_s<seed>; `/usr/bin/python3 scripts/depth_pace.py`.
 #   SCENE=upper    the same scene with its sensors at depths 0.10 to 0.40 (scripts/depth_series.sh), into
 #                  runs/depth_upper/<VARIANT>_s<seed>; `/usr/bin/python3 scripts/depth_pace.py upper`.
+#   SCENE=clear    the same with its sensors at depths 0.15 to 0.40, clear of the ram, into
+#                  runs/depth_clear/<VARIANT>_s<seed>; `/usr/bin/python3 scripts/depth_pace.py clear`.
 #   SCENE=default VARIANT=B8 FACTOR=5 bash scripts/validate_burgers.sh [SEED ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -29,11 +31,11 @@ series_sets=()
 case ${SCENE:=default} in
   default) src=examples/default.toml out=runs/burgers
     ((${#seeds[@]})) || seeds=(2025 1 2 3 4 5 6 7 8 11 12 13) ;;
-  depth | upper) src=tests/validation/gyratory_depth.toml
-    if [ "$SCENE" = depth ]; then depth_series full; else depth_series upper; fi
+  depth | upper | clear) src=tests/validation/gyratory_depth.toml
+    if [ "$SCENE" = depth ]; then depth_series full; else depth_series "$SCENE"; fi
     out=$series_out
     ((${#seeds[@]})) || seeds=(2025 2 3 4 5 6 7 8) ;;
-  *) echo "SCENE must be default, depth or upper, not '$SCENE'" >&2; exit 2 ;;
+  *) echo "SCENE must be default, depth, upper or clear, not '$SCENE'" >&2; exit 2 ;;
 esac
 case ${VARIANT:=B8} in B8 | V8) ;; *) echo "VARIANT must be B8 or V8, not '$VARIANT'" >&2; exit 2 ;; esac
 mkdir -p "$out"

@@ -6,7 +6,8 @@
 #   S8  at the scene's speed-up of 8
 # into runs/depth_pace/{U1,S8}_s<seed>, two runs at a time on one thread each. A run whose summary.json is already
 # there is not redone. Then scripts/depth_pace.py summarises them. SERIES=upper puts the sensors at depths 0.10 to
-# 0.40 instead (scripts/depth_series.sh), into runs/depth_upper; VARIANTS="S8" runs speed-up 8 alone.
+# 0.40 instead (scripts/depth_series.sh), into runs/depth_upper, SERIES=clear at 0.15 to 0.40, into
+# runs/depth_clear; VARIANTS="S8" runs speed-up 8 alone.
 #   SERIES=full VARIANTS="U1 S8" bash scripts/validate_depth_pace.sh [SEED ...]      (default: 2025 2 3 4)
 set -euo pipefail
 cd "$(dirname "$0")/.."
