@@ -414,25 +414,6 @@ World mixed_bed() {
   return w;
 }
 
-/// One evaluation of a bed's particle pairs into fresh arrays (the bed's own are left as they are).
-struct PairOut {
-  std::vector<double> h, fn, en;
-  std::vector<Vec3> f, ti, tj;
-  std::vector<std::uint8_t> act;
-  PairBatch batch(const World& w) {
-    const ContactSet& c = w.particle_contacts();
-    const std::size_t n = c.size();
-    h = c.history;
-    act = c.active;
-    fn.assign(n, 0.0), en.assign(n, 0.0);
-    f.assign(n, Vec3::Zero()), ti.assign(n, Vec3::Zero()), tj.assign(n, Vec3::Zero());
-    const Particles& P = w.particles;
-    return PairBatch{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), c.i.data(), c.j.data(),
-                     h.data(),   c.stride,   f.data(),       ti.data(),       tj.data(),     fn.data(),  nullptr,
-                     nullptr,    en.data(),  act.data(),     w.dt()};
-  }
-};
-
 }  // namespace
 
 TEST(Rolling, HertzFamilyKernelMatchesTheScalarLawsOnAMixture) {

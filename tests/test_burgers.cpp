@@ -1,7 +1,8 @@
 // Burger's contact (contact/burgers.hpp) against its closed forms: creep under a constant force and relaxation under
 // a held displacement, normal and shear separately, with the error falling as dt falls; then a particle on a wall
 // and a particle on a particle, under gravity, creeping as the closed form says; tension, the Coulomb cap and the
-// macro-to-micro conversion.
+// macro-to-micro conversion; and a mixture (Burger's mastic among Hertz-Mindlin stones) that the Hertz family's
+// kernel passes through whole, leaving Burger's contacts to their own law.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 
 #include "law_util.hpp"
 #include "pavedem/contact/burgers.hpp"
+#include "pavedem/contact/hertz_hand.hpp"
+#include "pavedem/contact/rolling.hpp"
 #include "util.hpp"
 
 using namespace pavedem;
@@ -294,6 +297,66 @@ friction = 0.5
   EXPECT_NEAR(d.overlap(), creep(n, f0, 0.2), 2e-3 * creep(n, f0, 0.2));
 }
 
+TEST(Burgers, MacroStepsMatchTheMicroLawOfTheSameElements) {
+  // A macro law's contact steps with its unit-length coefficients scaled by L (contact/burgers.hpp): the same
+  // forces, springs and energies to round-off as a micro law given that contact's elements, normal and shear, over
+  // a loading path that slides part of the way; and the same bits whether the law kept the step's coefficients
+  // (set_time_step) or computes them per evaluation.
+  const Material m{"mastic", 2400, 1e7, 0.3};
+  const auto macro = law_from_toml(R"(model = "burgers"
+maxwell_modulus = 19.960e6
+maxwell_viscosity = 1030.856e6
+kelvin_modulus = 19.255e6
+kelvin_viscosity = 3.717e6
+mastic_poisson_ratio = 0.35
+friction = 0.5
+)", m, m);
+  const auto& b = dynamic_cast<const BurgersLaw&>(*macro);
+  BurgersLaw kept(b.params());
+  const double dt = 2e-6;
+  kept.set_time_step(dt);
+  Rng rng(5);
+  for (double reff : {0.6e-3, 2.5e-3}) {
+    BurgersLaw::Params p = b.params();
+    p.use_macro = false;
+    b.elements(reff, p.normal, p.shear);
+    const BurgersLaw micro(p);
+    double hm[8] = {}, hb[8] = {}, hk[8] = {};
+    ContactKinematics k{};
+    k.normal = Vec3(0, 0, 1);
+    k.radius_eff = reff;
+    k.mass_eff = 1e-5;
+    k.dt = dt;
+    double worst = 0.0;
+    std::size_t slid = 0;
+    for (int step = 0; step < 400; ++step) {
+      k.overlap = 1e-6 * (1.0 + step / 40.0);
+      k.rel_velocity = Vec3(rng.uniform(-0.5, 1.0), rng.uniform(-0.5, 0.5), 1e-6 / 40.0 / dt);
+      k.normal = Vec3(0.01 * std::sin(0.01 * step), 0.0, 1.0).normalized();
+      ContactResult rm, rb, rk;
+      micro.evaluate(k, hm, rm);
+      b.evaluate(k, hb, rb);
+      kept.evaluate(k, hk, rk);
+      ASSERT_EQ(std::memcmp(hb, hk, sizeof hb), 0) << step;
+      ASSERT_EQ(std::memcmp(&rb.force, &rk.force, sizeof(Vec3)), 0) << step;
+      ASSERT_EQ(rb.energy, rk.energy) << step;
+      const double scale = rm.force.norm();
+      ASSERT_GT(scale, 0.0);
+      worst = std::max(worst, (rb.force - rm.force).norm() / scale);
+      ASSERT_NEAR(rb.normal_force, rm.normal_force, 1e-12 * scale) << step;
+      ASSERT_NEAR(rb.stiffness, rm.stiffness, 1e-12 * rm.stiffness) << step;
+      ASSERT_NEAR(rb.energy, rm.energy, 1e-11 * rm.energy) << step;
+      // Slots 0-2 and 6 hold forces (N), 3-5 and 7 Kelvin displacements (m, against the overlap's 1e-6 m).
+      for (int c = 0; c < 8; ++c)
+        ASSERT_NEAR(hb[c], hm[c], (c < 3 || c == 6) ? 1e-12 * scale : 1e-11 * 1e-6) << step << " slot " << c;
+      slid += (rm.force - rm.normal_force * -k.normal).norm() >= 0.5 * rm.normal_force * (1 - 1e-12);
+    }
+    EXPECT_LT(worst, 1e-12) << reff;
+    EXPECT_GT(slid, 10u) << "part of the path slides (the Coulomb cap)";
+    EXPECT_LT(slid, 390u) << "and part sticks";
+  }
+}
+
 TEST(Burgers, MicroAndMacroKeysAreExclusive) {
   const Material m{"mastic", 2400, 1e7, 0.3};
   auto error_of = [&](const std::string& keys) {
@@ -344,4 +407,138 @@ TEST(Burgers, ANewContactStartsFromTouching) {
   EXPECT_DOUBLE_EQ(d.step(1e-6).normal_force, s.inv_c * 1e-6);  // not 4e-6
   const double ukn = d.history()[7], fn = d.history()[6];
   EXPECT_DOUBLE_EQ(d.step(2e-6).normal_force, (1e-6 + s.kelvin * ukn - s.d * fn) * s.inv_c);  // then v_n dt
+}
+
+namespace {
+
+/// Stones and mastic balls poured into a box and left to settle, as in the gyratory scenes with Burger's mastic
+/// (scripts/validate_burgers.sh): stone against stone Hertz-Mindlin with epsd rolling resistance, every contact that
+/// involves the mastic Burger's law (seed 004's Table 1 mid values, macro form), under 20 g so that it settles in
+/// a few thousand steps. Built the same way each
+/// call; `whole` sets World::pair_range()'s whole-range passes for the settling.
+World burgers_mixture(int steps, bool whole = true) {
+  detail::set_whole_family_passes(whole);
+  World w;
+  add_material(w, "stone", 2650, 5e7, 0.25);
+  add_material(w, "mastic", 2300, 2e7, 0.35);
+  const Material& s = w.materials[0];
+  BurgersLaw::Params p;
+  p.use_macro = true;
+  p.macro = {21.025e6, 1170.580e6, 22.261e6, 4.622e6, 0.35, 0.0};
+  p.friction = 0.3;
+  w.interactions.set(0, 0, std::make_unique<RollingResistance>(std::make_unique<HertzMindlinLaw>(s, s, 0.3, 0.5),
+                                                               RollingResistance::Params{0.3, RollingModel::Epsd, 2e-6}));
+  w.interactions.set(0, 1, std::make_unique<BurgersLaw>(p));
+  w.interactions.set(1, 1, std::make_unique<BurgersLaw>(p));
+  const double L = 0.03;
+  open_box(w, L);
+  Rng rng(23);
+  FillRegion box;
+  box.max = Vec3(L, L, 0.03);
+  std::vector<double> r;
+  for (int k = 0; k < 1200; ++k) r.push_back(k % 2 == 0 ? 0.0018 : 0.001);
+  const auto x = random_fill(box, r, {}, {}, rng);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    w.particles.add_sphere(x[k], r[k], k % 2 == 0 ? 2650 : 2300, k % 2 == 0 ? 0 : 1,
+                           Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.3),
+                           Vec3(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)));
+  w.settings.gravity = Vec3(0.0, 0.0, -200.0);  // settles in a few thousand steps
+  w.initialize(0.3 * w.critical_time_step());
+  for (int k = 0; k < steps; ++k) w.step();
+  detail::set_whole_family_passes(true);
+  return w;
+}
+
+}  // namespace
+
+TEST(Burgers, HertzFamilyKernelLeavesBurgersContactsOfAMixtureAsTheyAre) {
+  // The Hertz family's kernel over the whole contact list of the mixture, its rows gathered per contact with
+  // Burger's law's rows all zeros (it has no family), with the hand-written AVX-512 kernel and with the vectoriser's
+  // loop, from a start off a multiple of eight: every array of Burger's contacts holds what it held (history included),
+  // and every Hertz-Mindlin contact the bits of its own law's pair_batch() alone.
+  const World w = burgers_mixture(6000);
+  const ContactSet& c = w.particle_contacts();
+  const auto& laws = w.interactions.laws();
+  const std::size_t n = c.size();
+  std::vector<double> rows(laws.size() * kFamilyRow);
+  const PairFamily* family = nullptr;
+  std::vector<bool> member(laws.size());
+  for (std::size_t l = 0; l < laws.size(); ++l) {
+    const PairFamily* f = laws[l]->pair_family(rows.data() + kFamilyRow * l);
+    member[l] = f != nullptr;
+    if (f) family = f;
+  }
+  ASSERT_NE(family, nullptr);
+  ASSERT_EQ(c.stride, 8);  // Burger's eight history doubles
+  // The one-law reference: each Hertz-Mindlin contact by its own law.
+  PairOut ref;
+  const PairBatch br = ref.batch(w);
+  std::size_t loaded[2] = {0, 0}, switches = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (member[c.law[k]]) laws[c.law[k]]->pair_batch(br, k, k + 1);
+    switches += k && member[c.law[k]] != member[c.law[k - 1]];
+  }
+  EXPECT_GT(switches, n / 5) << "Hertz-Mindlin and Burger's contacts should alternate along the list";
+  for (bool hand : {true, false}) {
+    SCOPED_TRACE(hand ? "hand-written kernel" : "the vectoriser's loop");
+    if (hand && !detail::hand_hertz_available()) continue;
+    detail::set_hand_kernels(hand);
+    PairOut out;
+    const PairBatch b = out.batch(w);
+    // What Burger's contacts hold before the pass: their history and state from the run, and marks in the results.
+    for (std::size_t k = 0; k < n; ++k) {
+      out.f[k] = Vec3(1, 2, 3), out.ti[k] = Vec3(4, 5, 6), out.tj[k] = Vec3(7, 8, 9);
+      out.fn[k] = 10, out.en[k] = 11;
+    }
+    const PairOut before = out;
+    family->kernel(b, 0, 5, c.law.data(), rows.data(), static_cast<int>(laws.size()));
+    family->kernel(b, 5, n, c.law.data(), rows.data(), static_cast<int>(laws.size()));
+    detail::set_hand_kernels(true);
+    for (std::size_t k = 0; k < n; ++k) {
+      const PairOut& want = member[c.law[k]] ? ref : before;
+      ASSERT_EQ(std::memcmp(&out.f[k], &want.f[k], sizeof(Vec3)), 0) << k;
+      ASSERT_EQ(std::memcmp(&out.ti[k], &want.ti[k], sizeof(Vec3)), 0) << k;
+      ASSERT_EQ(std::memcmp(&out.tj[k], &want.tj[k], sizeof(Vec3)), 0) << k;
+      ASSERT_EQ(std::memcmp(&out.fn[k], &want.fn[k], sizeof(double)), 0) << k;
+      ASSERT_EQ(std::memcmp(&out.en[k], &want.en[k], sizeof(double)), 0) << k;
+      ASSERT_EQ(out.act[k], want.act[k]) << k;
+      ASSERT_EQ(std::memcmp(&out.h[c.stride * k], &want.h[c.stride * k], c.stride * sizeof(double)), 0) << k;
+      if (hand) loaded[member[c.law[k]]] += c.active[k] == 1;
+    }
+  }
+  if (detail::hand_hertz_available()) {
+    // not an empty comparison: both laws carry load in the settled bed
+    EXPECT_GT(loaded[0], 150u) << "Burger's contacts";
+    EXPECT_GT(loaded[1], 150u) << "Hertz-Mindlin contacts";
+  }
+}
+
+TEST(Burgers, MixtureStepsTheSameWholeOrRunByRunAndOnTwoThreads) {
+  // World::pair_range() hands the mixture's ranges to the family kernel whole (its runs are short among Burger's
+  // contacts): the same bits as run by run, and on two threads as on one.
+  RestoreThreadCount restore;
+  omp_set_num_threads(1);
+  const World ref = burgers_mixture(2500, false);
+  const World whole = burgers_mixture(2500, true);
+  omp_set_num_threads(2);
+  const World two = burgers_mixture(2500, true);
+  // The list is the kind the whole-range pass is for: Hertz-Mindlin at least a quarter, in runs under 16 on average.
+  const ContactSet& c = whole.particle_contacts();
+  const auto& laws = whole.interactions.laws();
+  std::size_t members = 0, runs = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    double row[kFamilyRow];
+    const bool in = laws[c.law[k]]->pair_family(row) != nullptr;
+    const bool before = k > 0 && laws[c.law[k - 1]]->pair_family(row) != nullptr;
+    members += in;
+    runs += in && !before;
+  }
+  EXPECT_GE(4 * members, c.size());
+  EXPECT_LT(members, 16 * runs);
+  EXPECT_TRUE(same_bits(ref.particles.x, whole.particles.x));
+  EXPECT_TRUE(same_bits(ref.particles.v, whole.particles.v));
+  EXPECT_TRUE(same_bits(ref.particles.omega, whole.particles.omega));
+  EXPECT_TRUE(same_bits(ref.particles.x, two.particles.x));
+  EXPECT_TRUE(same_bits(ref.particles.omega, two.particles.omega));
+  EXPECT_FALSE(same_bits(ref.particles.x, burgers_mixture(10).particles.x)) << "the bed moved";
 }

@@ -86,6 +86,25 @@ inline Cloud uniform_cloud(const FillRegion& region, std::size_t n, double rmin,
 
 inline double sphere_mass(double rho, double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; }
 
+/// One evaluation of a bed's particle pairs into fresh arrays (the bed's own are left as they are).
+struct PairOut {
+  std::vector<double> h, fn, en;
+  std::vector<Vec3> f, ti, tj;
+  std::vector<std::uint8_t> act;
+  PairBatch batch(const World& w) {
+    const ContactSet& c = w.particle_contacts();
+    const std::size_t n = c.size();
+    h = c.history;
+    act = c.active;
+    fn.assign(n, 0.0), en.assign(n, 0.0);
+    f.assign(n, Vec3::Zero()), ti.assign(n, Vec3::Zero()), tj.assign(n, Vec3::Zero());
+    const Particles& P = w.particles;
+    return PairBatch{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), c.i.data(), c.j.data(),
+                     h.data(),   c.stride,   f.data(),       ti.data(),       tj.data(),     fn.data(),  nullptr,
+                     nullptr,    en.data(),  act.data(),     w.dt()};
+  }
+};
+
 /// Whether two arrays hold the same bits (a kernel against its twin: -0 and +0 differ, as do NaN payloads).
 template <class V>
 bool same_bits(const V& a, const V& b) {

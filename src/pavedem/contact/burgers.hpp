@@ -14,6 +14,10 @@
 // Macro input (seed 004 Table 1: E1, eta1 Maxwell; E2, eta2 Kelvin): K = E L, C = eta L per contact with contact
 // length L = `contact_length` or, by default, 2 R* (R for two equal spheres, 2 R against a wall); shear values are
 // the normal ones / (2 (1 + nu)) with the mastic's Poisson ratio nu (docs/contact-laws.md).
+//
+// Every element of a contact is its law's value per unit of contact length times L, so a step's coefficients are
+// those of unit length scaled by L (1/C and D by L and 1/L, the others not at all): they are computed once per
+// time step (set_time_step(), or for an evaluation at another dt on the spot), and a contact costs one division.
 #pragma once
 
 #include <algorithm>
@@ -57,7 +61,14 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
     double q;       ///< dt / (2 C_k A), m/N
   };
 
-  explicit BurgersLaw(const Params& p) : p_(p) {}
+  /// A step's coefficients at unit contact length (macro input; micro input: the contact's own), normal and
+  /// shear, with the Maxwell compliances and Kelvin stiffnesses for the stored energy.
+  struct UnitStep {
+    Step normal, shear;
+    double inv_km_n, k_k_n, inv_km_s, k_k_s;  ///< 1 / K_m and K_k, normal and shear, at unit length
+  };
+
+  explicit BurgersLaw(const Params& p) : p_(p), unit_(unit_step(0.0)) {}
   std::string_view name() const override { return "burgers"; }
   /// Shear element force (3), shear Kelvin displacement (3), normal element force, normal Kelvin displacement.
   int history_size() const override { return 8; }
@@ -69,6 +80,24 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
   /// the series model is never stiffer than its Maxwell spring (1/C <= K_m). Macro input: K = E1 L, L at most 2 r.
   double critical_time_step(const Material& particle, double radius, double mass) const override;
   const Params& params() const { return p_; }
+  /// Keeps the coefficients of steps of dt for evaluations at that dt.
+  void set_time_step(double dt) override {
+    unit_ = unit_step(dt);
+    unit_dt_ = dt;
+  }
+  /// The elements at unit contact length (macro input) or the micro values, and their step coefficients at dt.
+  UnitStep unit_step(double dt) const {
+    Elements n = p_.normal, t = p_.shear;
+    if (p_.use_macro) {
+      const Macro& m = p_.macro;
+      n = {m.kelvin_modulus, m.kelvin_viscosity, m.maxwell_modulus, m.maxwell_viscosity};
+      const double f = 1.0 / (2.0 * (1.0 + m.poisson_ratio));
+      t = {n.k_kelvin * f, n.c_kelvin * f, n.k_maxwell * f, n.c_maxwell * f};
+    }
+    if (!(dt > 0.0)) return {};
+    return {step_coefficients(n, dt), step_coefficients(t, dt), 1.0 / n.k_maxwell, n.k_kelvin, 1.0 / t.k_maxwell,
+            t.k_kelvin};
+  }
 
   static Step step_coefficients(const Elements& e, double dt) {
     const double r = e.k_kelvin * dt / (2.0 * e.c_kelvin);
@@ -98,9 +127,13 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
       out = ContactResult{};
       return;
     }
-    Elements en, es;
-    elements(k.radius_eff, en, es);
-    const Step sn = step_coefficients(en, k.dt), ss = step_coefficients(es, k.dt);
+    const UnitStep u = k.dt == unit_dt_ ? unit_ : unit_step(k.dt);
+    // The contact length L (1 for micro input): 1/C scales with L, D and the dt / (2 C_k A) term with 1/L.
+    const double l = !p_.use_macro ? 1.0 : p_.macro.contact_length > 0.0 ? p_.macro.contact_length
+                                                                          : 2.0 * k.radius_eff;
+    const double il = 1.0 / l;
+    const Step sn{u.normal.inv_c * l, u.normal.d * il, u.normal.kelvin, u.normal.keep, u.normal.q * il};
+    const Step ss{u.shear.inv_c * l, u.shear.d * il, u.shear.kelvin, u.shear.keep, u.shear.q * il};
     const Vec3& n = k.normal;
     // Normal. A new contact (all history zero) began at zero overlap during this step: its displacement is the
     // overlap itself, not v_n dt (which counts the part of the step before the surfaces met).
@@ -131,8 +164,8 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
     out.normal_force = fn;
     out.stiffness = sn.inv_c;
     out.damping = 0.0;  // the dashpots are inside inv_c
-    out.energy = 0.5 * (fn * fn / en.k_maxwell + en.k_kelvin * ukn * ukn + fs.squaredNorm() / es.k_maxwell +
-                        es.k_kelvin * uks.squaredNorm());
+    out.energy = 0.5 * (fn * fn * u.inv_km_n * il + u.k_k_n * l * ukn * ukn + fs.squaredNorm() * u.inv_km_s * il +
+                        u.k_k_s * l * uks.squaredNorm());
     out.active = true;
   }
 
@@ -146,6 +179,8 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
     }
   }
   Params p_;
+  UnitStep unit_;         ///< unit_step(unit_dt_)
+  double unit_dt_ = 0.0;  ///< the dt of the last set_time_step(); 0: none
 };
 
 }  // namespace pavedem

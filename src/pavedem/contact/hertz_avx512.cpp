@@ -14,7 +14,9 @@
 // - one pass over eight contacts in registers, instead of block arrays written by one loop and read by the next;
 // - the slip branch (four divisions and a square root) is computed only when a lane of the eight slides;
 // - R* and m* are read from the contact list where the engine keeps them (PairBatch::radius_eff, mass_eff, the same
-//   expressions computed at the list's rebuild): two divisions and the two gathers of mass fewer per eight contacts.
+//   expressions computed at the list's rebuild): two divisions and the two gathers of mass fewer per eight contacts;
+// - with gathered rows (a mixed run), the stores are masked: a lane whose row is all zeros (a law outside the
+//   family) is left as it was, as the vectoriser's loop does with its blends.
 //
 // Built for AVX-512 F/VL/DQ/BW with a target pragma and called only when the processor has them
 // (hand_hertz_available()); hertz_kernel.cpp keeps the tails of fewer than eight contacts.
@@ -96,29 +98,67 @@ PAVEDEM_AVX512 void load_triples(const double* __restrict p, __m512d& x, __m512d
                              _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15), h2);
 }
 
-/// Writes x, y and z of eight lanes as eight consecutive triples at p.
-PAVEDEM_AVX512 void store_triples(double* __restrict p, __m512d x, __m512d y, __m512d z) {
-  // out0 = x0 y0 z0 x1 y1 z1 x2 y2, out1 = z2 x3 y3 z3 x4 y4 z4 x5, out2 = y5 z5 x6 y6 z6 x7 y7 z7
-  const __m512d o0 = _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 8, 0, 1, 9, 0, 2, 10), y),
-                                            _mm512_setr_epi64(0, 1, 8, 3, 4, 9, 6, 7), z);
-  const __m512d o1 = _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), y),
-                                            _mm512_setr_epi64(10, 1, 2, 11, 4, 5, 12, 7), z);
-  const __m512d o2 = _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), y),
-                                            _mm512_setr_epi64(0, 13, 2, 3, 14, 5, 6, 15), z);
-  _mm512_storeu_pd(p, o0);
-  _mm512_storeu_pd(p + 8, o1);
-  _mm512_storeu_pd(p + 16, o2);
+/// x, y and z of eight lanes interleaved as eight consecutive triples, in three vectors:
+/// o0 = x0 y0 z0 x1 y1 z1 x2 y2, o1 = z2 x3 y3 z3 x4 y4 z4 x5, o2 = y5 z5 x6 y6 z6 x7 y7 z7.
+PAVEDEM_AVX512 void interleave_triples(__m512d x, __m512d y, __m512d z, __m512d& o0, __m512d& o1, __m512d& o2) {
+  o0 = _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 8, 0, 1, 9, 0, 2, 10), y),
+                              _mm512_setr_epi64(0, 1, 8, 3, 4, 9, 6, 7), z);
+  o1 = _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), y),
+                              _mm512_setr_epi64(10, 1, 2, 11, 4, 5, 12, 7), z);
+  o2 = _mm512_permutex2var_pd(_mm512_permutex2var_pd(x, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), y),
+                              _mm512_setr_epi64(0, 13, 2, 3, 14, 5, 6, 15), z);
 }
 
-/// Writes x, y and z of lane k at p + stride k, k = 0..7, leaving the doubles between them alone.
-PAVEDEM_AVX512 void store_strided(double* __restrict p, long stride, __m512d x, __m512d y, __m512d z) {
+/// Bit 3 k + c of entry m is bit k of m (c = 0, 1, 2): a mask of eight lanes widened to their 24 triple elements.
+struct TripleMasks {
+  std::uint32_t bits[256];
+  constexpr TripleMasks() : bits{} {
+    for (int m = 0; m < 256; ++m)
+      for (int k = 0; k < 8; ++k)
+        if (m >> k & 1) bits[m] |= 7u << (3 * k);
+  }
+};
+constexpr TripleMasks kTripleMasks;
+
+/// Writes x, y and z of the lanes in `keep` as eight consecutive triples at p, leaving the other lanes' triples as
+/// they are. kAll: every lane (plain stores; `keep` unused).
+template <bool kAll>
+PAVEDEM_AVX512 void store_triples(double* __restrict p, __mmask8 keep, __m512d x, __m512d y, __m512d z) {
+  __m512d o0, o1, o2;
+  interleave_triples(x, y, z, o0, o1, o2);
+  if constexpr (kAll) {
+    _mm512_storeu_pd(p, o0);
+    _mm512_storeu_pd(p + 8, o1);
+    _mm512_storeu_pd(p + 16, o2);
+  } else {
+    const std::uint32_t m = kTripleMasks.bits[keep];
+    _mm512_mask_storeu_pd(p, static_cast<__mmask8>(m), o0);
+    _mm512_mask_storeu_pd(p + 8, static_cast<__mmask8>(m >> 8), o1);
+    _mm512_mask_storeu_pd(p + 16, static_cast<__mmask8>(m >> 16), o2);
+  }
+}
+
+/// Writes x, y and z of lane k at p + stride k, k = 0..7, for the lanes in `keep` (kAll: every lane), leaving the
+/// doubles between them alone.
+template <bool kAll>
+PAVEDEM_AVX512 void store_strided(double* __restrict p, long stride, __mmask8 keep, __m512d x, __m512d y, __m512d z) {
   for (int k = 0; k < 4; ++k) {
     // lanes k and k + 4: x y z - in each 256-bit half
     const __m512d xy = _mm512_permutex2var_pd(x, _mm512_setr_epi64(k, 8 + k, 0, 0, k + 4, 12 + k, 0, 0), y);
     const __m512d r = _mm512_permutex2var_pd(xy, _mm512_setr_epi64(0, 1, 8 + k, 3, 4, 5, 12 + k, 7), z);
-    _mm256_mask_storeu_pd(p + stride * k, 0x7, _mm512_castpd512_pd256(r));
-    _mm256_mask_storeu_pd(p + stride * (k + 4), 0x7, _mm512_extractf64x4_pd(r, 1));
+    const __mmask8 lo = kAll || (keep >> k & 1) ? 0x7 : 0, hi = kAll || (keep >> (k + 4) & 1) ? 0x7 : 0;
+    _mm256_mask_storeu_pd(p + stride * k, lo, _mm512_castpd512_pd256(r));
+    _mm256_mask_storeu_pd(p + stride * (k + 4), hi, _mm512_extractf64x4_pd(r, 1));
   }
+}
+
+/// Eight doubles at p, the lanes in `keep` only.
+template <bool kAll>
+PAVEDEM_AVX512 void store_kept(double* __restrict p, __mmask8 keep, __m512d v) {
+  if constexpr (kAll)
+    _mm512_storeu_pd(p, v);
+  else
+    _mm512_mask_storeu_pd(p, keep, v);
 }
 
 PAVEDEM_AVX512 __m512d vmul(__m512d a, __m512d b) { return _mm512_mul_pd(a, b); }
@@ -227,6 +267,9 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
     }
     const __m512d E = row_value<kUniform>(T, lrow, 0), G = row_value<kUniform>(T, lrow, 1);
     const __m512d damp = row_value<kUniform>(T, lrow, 2);
+    // A contact of a law outside the family (its row all zeros, E* = 0) keeps what its own law writes: the stores
+    // below leave its lanes alone.
+    const __mmask8 keep = kUniform ? __mmask8(0xff) : _mm512_cmp_pd_mask(E, zero, _CMP_NEQ_UQ);
     const __m512d a = _mm512_sqrt_pd(vmul(reff, ov));
     const __m512d sn = vmul(vmul(two, E), a), st = vmul(vmul(eight, G), a);
     const __m512d vn = dot(nx, ny, nz, vx, vy, vz);
@@ -289,11 +332,11 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
     fz = _mm512_maskz_mov_pd(in, fz);
     fn = _mm512_maskz_mov_pd(in, fn);
     if constexpr (kStride3)
-      store_triples(H + 3 * c, hx, hy, hz);
+      store_triples<kUniform>(H + 3 * c, keep, hx, hy, hz);
     else
-      store_strided(H + stride * c, stride, hx, hy, hz);
+      store_strided<kUniform>(H + stride * c, stride, keep, hx, hy, hz);
     const __m512d Fx = vsub(fx, vmul(fn, nx)), Fy = vsub(fy, vmul(fn, ny)), Fz = vsub(fz, vmul(fn, nz));
-    store_triples(F + 3 * c, Fx, Fy, Fz);
+    store_triples<kUniform>(F + 3 * c, keep, Fx, Fy, Fz);
     const __m512d cx = vsub(vmul(ny, Fz), vmul(nz, Fy)), cy = vsub(vmul(nz, Fx), vmul(nx, Fz)),
                   cz = vsub(vmul(nx, Fy), vmul(ny, Fx));
     __m512d tix = vmul(li, cx), tiy = vmul(li, cy), tiz = vmul(li, cz);
@@ -345,8 +388,8 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
                       ey = vadd(my, _mm512_maskz_mov_pd(~full, vmul(ncr, wy))),
                       ez = vadd(mz, _mm512_maskz_mov_pd(~full, vmul(ncr, wz)));
         const __mmask8 on_epsd = in & epsd;
-        store_strided(H + stride * c + 3, stride, _mm512_maskz_mov_pd(on_epsd, mx), _mm512_maskz_mov_pd(on_epsd, my),
-                   _mm512_maskz_mov_pd(on_epsd, mz));
+        store_strided<kUniform>(H + stride * c + 3, stride, keep, _mm512_maskz_mov_pd(on_epsd, mx),
+                                     _mm512_maskz_mov_pd(on_epsd, my), _mm512_maskz_mov_pd(on_epsd, mz));
         rx = _mm512_mask_blend_pd(epsd, rx, ex);
         ry = _mm512_mask_blend_pd(epsd, ry, ey);
         rz = _mm512_mask_blend_pd(epsd, rz, ez);
@@ -362,15 +405,18 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
       tix = vadd(tix, rx), tiy = vadd(tiy, ry), tiz = vadd(tiz, rz);
       tjx = vsub(tjx, rx), tjy = vsub(tjy, ry), tjz = vsub(tjz, rz);
     }
-    store_triples(TI + 3 * c, tix, tiy, tiz);
-    store_triples(TJ + 3 * c, tjx, tjy, tjz);
-    _mm512_storeu_pd(FN + c, fn);
+    store_triples<kUniform>(TI + 3 * c, keep, tix, tiy, tiz);
+    store_triples<kUniform>(TJ + 3 * c, keep, tjx, tjy, tjz);
+    store_kept<kUniform>(FN + c, keep, fn);
     if constexpr (kLoads) {
-      _mm512_storeu_pd(SN + c, _mm512_maskz_mov_pd(in, sn));
-      _mm512_storeu_pd(CN + c, _mm512_maskz_mov_pd(in, cn));
+      store_kept<kUniform>(SN + c, keep, _mm512_maskz_mov_pd(in, sn));
+      store_kept<kUniform>(CN + c, keep, _mm512_maskz_mov_pd(in, cn));
     }
-    _mm512_storeu_pd(EN + c, en);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(A + c), _mm_maskz_mov_epi8(in, _mm_set1_epi8(1)));
+    store_kept<kUniform>(EN + c, keep, en);
+    if constexpr (kUniform)
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(A + c), _mm_maskz_mov_epi8(in, _mm_set1_epi8(1)));
+    else
+      _mm_mask_storeu_epi8(A + c, keep, _mm_maskz_mov_epi8(in, _mm_set1_epi8(1)));
   }
 }
 

@@ -7,7 +7,9 @@
 // It is the kernel of the Hertz family (PairFamily): Hertz-Mindlin with and without rolling resistance, each law with
 // its own row of constants, so that a mixture's contacts (stone-stone with rolling resistance, stone-mastic and
 // mastic-mastic without, alternating along the (i, j) list) go through one call. A block of contacts that all share
-// one law reads its constants once; a mixed block gathers them per contact.
+// one law reads its constants once; a mixed block gathers them per contact. A contact whose row is all zeros
+// (E* = 0: a law outside the family, such as Burger's law in the mastic) is skipped: every store puts back what
+// was there, so the whole range of a mixture can pass through here before the other laws take their contacts.
 #include <algorithm>
 
 #include "pavedem/contact/hertz_hand.hpp"
@@ -118,6 +120,9 @@ template <long kStride, bool kLoads, bool kUniform, int kRoll>
     const double vx = bvx[q], vy = bvy[q], vz = bvz[q], vn = bvn[q];
     const double li = bli[q], lj = blj[q], sn = bsn[q], cn = bcn[q], fe = bfe[q], ov = bov[q], st = bst[q];
     const double shear_ratio = PAVEDEM_ROW(q, kShear), mu = PAVEDEM_ROW(q, kMu);
+    // A contact of a law outside the family (its row all zeros, E* = 0) keeps what its own law writes: every store
+    // below puts back the value already there (a blend, which vectorises without masked stores).
+    const bool keep = kUniform || PAVEDEM_ROW(q, kE) != 0.0;
     double fn = bfn[q];
     // Tangential spring: rotated into the tangent plane keeping its length, advanced, capped (tangential.hpp).
     double hx = H[stride * c], hy = H[stride * c + 1], hz = H[stride * c + 2];
@@ -154,27 +159,28 @@ template <long kStride, bool kLoads, bool kUniform, int kRoll>
     fy = in ? fy : 0.0;
     fz = in ? fz : 0.0;
     fn = in ? fn : 0.0;
-    H[stride * c] = hx;
-    H[stride * c + 1] = hy;
-    H[stride * c + 2] = hz;
+    H[stride * c] = keep ? hx : H[stride * c];
+    H[stride * c + 1] = keep ? hy : H[stride * c + 1];
+    H[stride * c + 2] = keep ? hz : H[stride * c + 2];
     const double Fx = fx - fn * nx, Fy = fy - fn * ny, Fz = fz - fn * nz;
-    F[3 * c] = Fx;
-    F[3 * c + 1] = Fy;
-    F[3 * c + 2] = Fz;
+    F[3 * c] = keep ? Fx : F[3 * c];
+    F[3 * c + 1] = keep ? Fy : F[3 * c + 1];
+    F[3 * c + 2] = keep ? Fz : F[3 * c + 2];
     const double cx = ny * Fz - nz * Fy, cy = nz * Fx - nx * Fz, cz = nx * Fy - ny * Fx;
-    TI[3 * c] = li * cx;
-    TI[3 * c + 1] = li * cy;
-    TI[3 * c + 2] = li * cz;
-    TJ[3 * c] = lj * cx;
-    TJ[3 * c + 1] = lj * cy;
-    TJ[3 * c + 2] = lj * cz;
-    FN[c] = fn;
+    TI[3 * c] = keep ? li * cx : TI[3 * c];
+    TI[3 * c + 1] = keep ? li * cy : TI[3 * c + 1];
+    TI[3 * c + 2] = keep ? li * cz : TI[3 * c + 2];
+    TJ[3 * c] = keep ? lj * cx : TJ[3 * c];
+    TJ[3 * c + 1] = keep ? lj * cy : TJ[3 * c + 1];
+    TJ[3 * c + 2] = keep ? lj * cz : TJ[3 * c + 2];
+    FN[c] = keep ? fn : FN[c];
     if constexpr (kLoads) {
-      SN[c] = in ? sn : 0.0;
-      CN[c] = in ? cn : 0.0;
+      SN[c] = keep ? (in ? sn : 0.0) : SN[c];
+      CN[c] = keep ? (in ? cn : 0.0) : CN[c];
     }
-    EN[c] = in ? 0.4 * fe * ov + 0.5 * st * (hx * hx + hy * hy + hz * hz) : 0.0;
-    A[c] = static_cast<std::uint8_t>(in);
+    const double en = in ? 0.4 * fe * ov + 0.5 * st * (hx * hx + hy * hy + hz * hz) : 0.0;
+    EN[c] = keep ? en : EN[c];
+    A[c] = keep ? static_cast<std::uint8_t>(in) : A[c];
     if constexpr (kRolling) bfn[q] = fn;
   }
   if constexpr (kRolling) {
@@ -184,7 +190,7 @@ template <long kStride, bool kLoads, bool kUniform, int kRoll>
 #pragma omp simd
     for (std::size_t q = 0; q < m; ++q) {
       const std::size_t c = c0 + q;
-      const bool in = bin[q] != 0.0;
+      const bool in = bin[q] != 0.0, keep = kUniform || PAVEDEM_ROW(q, kE) != 0.0;
       const double nx = bnx[q], ny = bny[q], nz = bnz[q], reff = bre[q], fn = bfn[q], sn = bsn[q];
       const double mu_r = PAVEDEM_ROW(q, kMuR), cr = PAVEDEM_ROW(q, kCr);
       const bool epsd = kRoll == 2 && PAVEDEM_ROW(q, kEpsd) != 0.0;  // kRoll 1: the constant model only
@@ -222,20 +228,20 @@ template <long kStride, bool kLoads, bool kUniform, int kRoll>
       const double ex = mx + dx, ey = my + dy, ez = mz + dz;
       const bool on_epsd = in & epsd;
       if constexpr (kRoll == 2) {
-        H[stride * c + 3] = on_epsd ? mx : 0.0;
-        H[stride * c + 4] = on_epsd ? my : 0.0;
-        H[stride * c + 5] = on_epsd ? mz : 0.0;
+        H[stride * c + 3] = keep ? (on_epsd ? mx : 0.0) : H[stride * c + 3];
+        H[stride * c + 4] = keep ? (on_epsd ? my : 0.0) : H[stride * c + 4];
+        H[stride * c + 5] = keep ? (on_epsd ? mz : 0.0) : H[stride * c + 5];
       }
       const double tx = in ? (epsd ? ex : kx) : 0.0, ty = in ? (epsd ? ey : ky) : 0.0,
                    tz = in ? (epsd ? ez : kz) : 0.0;
-      TI[3 * c] += tx;
-      TI[3 * c + 1] += ty;
-      TI[3 * c + 2] += tz;
-      TJ[3 * c] -= tx;
-      TJ[3 * c + 1] -= ty;
-      TJ[3 * c + 2] -= tz;
+      TI[3 * c] = keep ? TI[3 * c] + tx : TI[3 * c];
+      TI[3 * c + 1] = keep ? TI[3 * c + 1] + ty : TI[3 * c + 1];
+      TI[3 * c + 2] = keep ? TI[3 * c + 2] + tz : TI[3 * c + 2];
+      TJ[3 * c] = keep ? TJ[3 * c] - tx : TJ[3 * c];
+      TJ[3 * c + 1] = keep ? TJ[3 * c + 1] - ty : TJ[3 * c + 1];
+      TJ[3 * c + 2] = keep ? TJ[3 * c + 2] - tz : TJ[3 * c + 2];
       const double er = 0.5 * (mx * mx + my * my + mz * mz) / (kr > 0.0 ? kr : 1.0);
-      EN[c] += on_epsd & (kr > 0.0) ? er : 0.0;
+      EN[c] = keep ? EN[c] + (on_epsd & (kr > 0.0) ? er : 0.0) : EN[c];
     }
   }
 #undef PAVEDEM_ROW
@@ -269,9 +275,10 @@ template <long kStride, bool kLoads, int kRoll>
     }
     if (!L)
       hertz_block<kStride, kLoads, true, kRoll>(b, c0, m, nullptr, rows);
-    else if (one_law(L, c0, m))
-      hertz_block<kStride, kLoads, true, kRoll>(b, c0, m, nullptr, rows + kFamilyRow * L[c0]);
-    else
+    else if (one_law(L, c0, m)) {
+      const double* row = rows + kFamilyRow * L[c0];
+      if (row[kE] != 0.0) hertz_block<kStride, kLoads, true, kRoll>(b, c0, m, nullptr, row);  // else: an outsider's
+    } else
       hertz_block<kStride, kLoads, false, kRoll>(b, c0, m, L, rows);
   }
 }

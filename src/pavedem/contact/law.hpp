@@ -104,8 +104,9 @@ inline constexpr int kFamilyRow = 8;
 /// a family kernel takes the whole run of its members at once instead of one short run per law.
 struct PairFamily {
   /// Evaluates contacts [begin, end) of `b`: contact c with the row `rows + kFamilyRow * law[c]` of the `nrows`
-  /// rows (laws outside the family have rows of zeros), or, when `law` is null, every contact with `rows` itself
-  /// (nrows 1).
+  /// rows, or, when `law` is null, every contact with `rows` itself (nrows 1). Laws outside the family have rows of
+  /// zeros, and the kernel leaves their contacts (history and results) as they are, so that a range in which the
+  /// family's contacts alternate with others' can go through it whole (World::pair_range).
   void (*kernel)(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law, const double* rows,
                  int nrows);
 };
@@ -137,6 +138,10 @@ class ContactLaw {
   virtual void prepare(const Material& a, const Material& b, double max_radius) {
     (void)a, (void)b, (void)max_radius;
   }
+  /// Called by World after prepare() with the step the run will take, serially before any step: a law may keep
+  /// what depends on dt alone. Its results must not depend on whether it was called (ContactKinematics::dt is the
+  /// step of each evaluation).
+  virtual void set_time_step(double dt) { (void)dt; }
   /// Critical time step (s) for a contact of the smallest particle that can take part in it: `particle` is that
   /// particle's material, `radius` and `mass` its size. The engine takes the minimum over all contacts that can occur.
   virtual double critical_time_step(const Material& particle, double radius, double mass) const = 0;

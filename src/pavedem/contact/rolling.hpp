@@ -35,6 +35,7 @@ class RollingResistance final : public ContactLaw {
   void mirror_history(double* h) const override;
   double reach() const override { return base_->reach(); }
   void prepare(const Material& a, const Material& b, double max_radius) override { base_->prepare(a, b, max_radius); }
+  void set_time_step(double dt) override { base_->set_time_step(dt); }
   /// The base law's (for mu_r below about 0.4 the rolling spring is softer than the normal one for a sphere).
   double critical_time_step(const Material& particle, double radius, double mass) const override {
     return base_->critical_time_step(particle, radius, mass);

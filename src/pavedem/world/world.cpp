@@ -89,11 +89,23 @@ void World::prepare_laws() {
   for (std::size_t k = 0; k < laws.size(); ++k) {
     const auto [a, b] = interactions.pairs()[k];
     laws[k]->prepare(materials[a], materials[b], rmax);
+    laws[k]->set_time_step(dt_);
   }
   // Each law's batch family and row of constants (after prepare(): they may depend on it).
   law_family_.assign(laws.size(), nullptr);
   family_rows_.assign(laws.size() * kFamilyRow, 0.0);
   for (std::size_t k = 0; k < laws.size(); ++k) law_family_[k] = laws[k]->pair_family(family_rows_.data() + kFamilyRow * k);
+  only_family_ = nullptr;
+  for (const PairFamily* f : law_family_) {
+    if (!f) continue;
+    if (only_family_ && f != only_family_) {  // two families: each one's rows would need the other's zeroed
+      only_family_ = nullptr;
+      break;
+    }
+    only_family_ = f;
+  }
+  // Whole-range passes are for a family among other laws: with every law in it, its runs are the whole range.
+  if (std::find(law_family_.begin(), law_family_.end(), nullptr) == law_family_.end()) only_family_ = nullptr;
 }
 
 void World::initialize(double dt) {
@@ -337,12 +349,45 @@ bool World::needs_rebuild(double d2max) const {
   return dp + dw > skin_;
 }
 
+namespace {
+bool g_whole_family_passes = true;
+}
+
+void detail::set_whole_family_passes(bool on) { g_whole_family_passes = on; }
+
 void World::pair_range(const PairBatch& batch, std::size_t a, std::size_t end) const {
   // Each run of contacts whose laws share a batch family goes to that family's kernel with the laws' rows of
   // constants (a mixture's laws alternate along the list), each run of one law outside any family to that law's
   // batch kernel (one virtual call per run).
   const auto& laws = interactions.laws();
   const std::int16_t* law = pp_.law.data();
+  if (only_family_ && g_whole_family_passes && end > a) {
+    // Where a family's contacts alternate with other laws' (stones with Hertz-Mindlin among mastic with Burger's
+    // law), its runs are a few contacts long and its vector kernel runs mostly on its scalar tails. Then the
+    // family kernel takes the whole range, leaving the other laws' contacts (rows of zeros) as they are, and each
+    // of those laws its runs after it: every contact gets the same arithmetic as run by run, so the same bits.
+    std::size_t members = 0, runs = 0;
+    for (std::size_t k = a; k < end; ++k) {
+      const bool in = law_family_[law[k]] == only_family_;
+      members += in;
+      runs += in && (k == a || law_family_[law[k - 1]] != only_family_);
+    }
+    const std::size_t n = end - a;
+    // Worth it when the members' runs are short (under 16 contacts on average) and the members at least a quarter
+    // of the range (the kernel's lanes spent on the others' contacts are wasted).
+    if (members < n && 4 * members >= n && members < 16 * runs) {
+      only_family_->kernel(batch, a, end, law, family_rows_.data(), static_cast<int>(laws.size()));
+      for (std::size_t k = a; k < end;) {
+        std::size_t e = k + 1;
+        if (law_family_[law[k]] != only_family_) {
+          while (e < end && law[e] == law[k]) ++e;
+          laws[law[k]]->pair_batch(batch, k, e);
+        }
+        k = e;
+      }
+      return;
+    }
+  }
   while (a < end) {
     std::size_t e = a + 1;
     if (const PairFamily* f = law_family_[law[a]]) {

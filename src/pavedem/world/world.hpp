@@ -134,7 +134,9 @@ class World {
   /// Results do not depend on the split (every contact and sum does the same arithmetic in the same order), so
   /// timings may steer it: on a VM whose two cores run at different speeds, static halves leave the fast one waiting.
   void balance_threads();
-  /// The particle contacts [a, end), each run of one batch family or one law to its kernel.
+  /// The particle contacts [a, end), each run of one batch family or one law to its kernel; where the family's runs
+  /// are short among other laws' contacts, the family kernel takes the whole range at once and the other laws their
+  /// runs after it.
   void pair_range(const PairBatch& batch, std::size_t a, std::size_t end) const;
   /// The wall contacts [k0, k1).
   void wall_range(std::size_t k0, std::size_t k1);
@@ -158,6 +160,10 @@ class World {
   std::vector<std::uint32_t> index_of_id_;
   std::vector<const PairFamily*> law_family_;  // per law of interactions: its batch family, or null (prepare_laws())
   std::vector<double> family_rows_;            // per law: its kFamilyRow constants for the family kernel
+  // The one batch family of the scene's laws when other laws (of no family) are there too, else null (no family,
+  // more than one, or every law in it): pair_range() may then pass it a whole mixed range, in which the other laws'
+  // rows are zeros (PairFamily).
+  const PairFamily* only_family_ = nullptr;
   NeighborSearch search_;
   std::vector<PairKey> keys_;
   ContactSet pp_{false}, pw_;  // particle pairs feed no servo: no stiffness or damping kept
@@ -206,5 +212,12 @@ class World {
   double wall_extent_ = 0.0;  // farthest a contact can be from a wall's point, m
   Vec3 domain_lo_ = Vec3::Zero(), domain_hi_ = Vec3::Zero();  // beyond this a particle has left all walls
 };
+
+namespace detail {
+/// Switches off (false) or back on World::pair_range()'s whole-range passes of the family kernel, for tests that
+/// compare them with the run-by-run dispatch (the results are the same bits either way). Not thread-safe: call it
+/// between steps.
+void set_whole_family_passes(bool on);
+}  // namespace detail
 
 }  // namespace pavedem
