@@ -400,15 +400,7 @@ World mixed_bed() {
   const double L = 0.03;
   open_box(w, L);
   Rng rng(17);
-  FillRegion box;
-  box.max = Vec3(L, L, 0.03);
-  std::vector<double> r;
-  for (int k = 0; k < 1200; ++k) r.push_back(k % 3 == 0 ? 0.0018 : 0.0009);
-  const auto x = random_fill(box, r, {}, {}, rng);
-  for (std::size_t k = 0; k < x.size(); ++k)
-    w.particles.add_sphere(x[k], r[k], k % 3 == 0 ? 2650 : 2150, k % 3 == 0 ? 0 : 1,
-                           Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.3),
-                           Vec3(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)));
+  pour_two_materials(w, L, 1200, 3, 0.0018, 2650, 0.0009, 2150, rng);
   w.initialize(0.2 * w.critical_time_step());
   for (int k = 0; k < 5000; ++k) w.step();
   return w;

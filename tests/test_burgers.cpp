@@ -25,6 +25,17 @@ using Elements = BurgersLaw::Elements;
 const Elements kNormal{2.0e4, 2.0e3, 5.0e4, 2.0e4};
 const Elements kShear{1.0e4, 1.0e3, 2.0e4, 1.0e4};
 
+// Seed 004 Table 1, Superpave mastic at 150 C: E1 = 19.960 MPa, eta1 = 1030.856 MPa s (Maxwell),
+// E2 = 19.255 MPa, eta2 = 3.717 MPa s (Kelvin), in the macro form.
+const std::string kTable1Keys = R"(model = "burgers"
+maxwell_modulus = 19.960e6
+maxwell_viscosity = 1030.856e6
+kelvin_modulus = 19.255e6
+kelvin_viscosity = 3.717e6
+mastic_poisson_ratio = 0.35
+friction = 0.5
+)";
+
 /// Creep displacement under a constant force f0 from t = 0 (physics.md).
 double creep(const Elements& e, double f0, double t) {
   return f0 * (1.0 / e.k_maxwell + t / e.c_maxwell + (1.0 - std::exp(-e.k_kelvin * t / e.c_kelvin)) / e.k_kelvin);
@@ -255,17 +266,9 @@ TEST(Burgers, TensionSwitchAndCoulombCap) {
 }
 
 TEST(Burgers, MacroValuesBecomeMicroValuesPerContact) {
-  // Seed 004 Table 1, Superpave mastic at 150 C: E1 = 19.960 MPa, eta1 = 1030.856 MPa s (Maxwell),
-  // E2 = 19.255 MPa, eta2 = 3.717 MPa s (Kelvin).
+  // Seed 004 Table 1 (kTable1Keys).
   const Material m{"mastic", 2400, 1e7, 0.3};
-  const std::string keys = R"(model = "burgers"
-maxwell_modulus = 19.960e6
-maxwell_viscosity = 1030.856e6
-kelvin_modulus = 19.255e6
-kelvin_viscosity = 3.717e6
-mastic_poisson_ratio = 0.35
-friction = 0.5
-)";
+  const std::string keys = kTable1Keys;
   const auto law = law_from_toml(keys, m, m);
   const auto& b = dynamic_cast<const BurgersLaw&>(*law);
   ASSERT_TRUE(b.params().use_macro);
@@ -303,14 +306,7 @@ TEST(Burgers, MacroStepsMatchTheMicroLawOfTheSameElements) {
   // a loading path that slides part of the way; and the same bits whether the law kept the step's coefficients
   // (set_time_step) or computes them per evaluation.
   const Material m{"mastic", 2400, 1e7, 0.3};
-  const auto macro = law_from_toml(R"(model = "burgers"
-maxwell_modulus = 19.960e6
-maxwell_viscosity = 1030.856e6
-kelvin_modulus = 19.255e6
-kelvin_viscosity = 3.717e6
-mastic_poisson_ratio = 0.35
-friction = 0.5
-)", m, m);
+  const auto macro = law_from_toml(kTable1Keys, m, m);
   const auto& b = dynamic_cast<const BurgersLaw&>(*macro);
   BurgersLaw kept(b.params());
   const double dt = 2e-6;
@@ -433,15 +429,7 @@ World burgers_mixture(int steps, bool whole = true) {
   const double L = 0.03;
   open_box(w, L);
   Rng rng(23);
-  FillRegion box;
-  box.max = Vec3(L, L, 0.03);
-  std::vector<double> r;
-  for (int k = 0; k < 1200; ++k) r.push_back(k % 2 == 0 ? 0.0018 : 0.001);
-  const auto x = random_fill(box, r, {}, {}, rng);
-  for (std::size_t k = 0; k < x.size(); ++k)
-    w.particles.add_sphere(x[k], r[k], k % 2 == 0 ? 2650 : 2300, k % 2 == 0 ? 0 : 1,
-                           Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.3),
-                           Vec3(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)));
+  pour_two_materials(w, L, 1200, 2, 0.0018, 2650, 0.001, 2300, rng);
   w.settings.gravity = Vec3(0.0, 0.0, -200.0);  // settles in a few thousand steps
   w.initialize(0.3 * w.critical_time_step());
   for (int k = 0; k < steps; ++k) w.step();

@@ -86,6 +86,22 @@ inline Cloud uniform_cloud(const FillRegion& region, std::size_t n, double rmin,
 
 inline double sphere_mass(double rho, double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; }
 
+/// n particles of two materials placed at random (random_fill places fewer when they do not fit) in
+/// [0, L] x [0, L] x [0, 0.03] with downward velocities and random spins, to be poured into a box: particle k of
+/// material 0 (radius r0, density rho0) when k % every == 0, else of material 1 (r1, rho1).
+inline void pour_two_materials(World& w, double L, int n, int every, double r0, double rho0, double r1, double rho1,
+                               Rng& rng) {
+  FillRegion box;
+  box.max = Vec3(L, L, 0.03);
+  std::vector<double> r;
+  for (int k = 0; k < n; ++k) r.push_back(k % every == 0 ? r0 : r1);
+  const auto x = random_fill(box, r, {}, {}, rng);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    w.particles.add_sphere(x[k], r[k], k % every == 0 ? rho0 : rho1, k % every == 0 ? 0 : 1,
+                           Vec3(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), -0.3),
+                           Vec3(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)));
+}
+
 /// One evaluation of a bed's particle pairs into fresh arrays (the bed's own are left as they are).
 struct PairOut {
   std::vector<double> h, fn, en;
