@@ -49,7 +49,7 @@ def use_series(name):
     CSV = os.path.join(ROOT, "docs", "data", f"{FOLDER}.csv")
     PNG = os.path.join(ROOT, "docs", "img", f"{FOLDER}.png")
     COLUMNS = (["specimen_seed", "variant"] + [f"{s}_stabilised_deg" for s, _ in SENSORS] +
-               [f"{s}_height_mm" for s, _ in SENSORS] + ["cycles"])
+               [f"{s}_height_mm" for s, _ in SENSORS] + ["cycles", "specimen_height_mm"])
 
 
 use_series("full")
@@ -72,7 +72,11 @@ def found_rows(runs):
         if any(s not in sensors for s, _ in SENSORS):
             continue
         row = {"specimen_seed": seed, "variant": variant,
-               "cycles": str(min(sensors[s]["cycles_analysed"] for s, _ in SENSORS))}
+               "cycles": str(min(sensors[s]["cycles_analysed"] for s, _ in SENSORS)), "specimen_height_mm": ""}
+        summary = os.path.join(folder, name, "summary.json")
+        if os.path.exists(summary):
+            with open(summary) as f:
+                row["specimen_height_mm"] = f"{json.load(f)['gyratory']['height_final_mm']:.2f}"
         for s, _ in SENSORS:
             row[f"{s}_stabilised_deg"] = f"{sensors[s]['stabilised_relative_rotation_deg']:.4f}"
             row[f"{s}_height_mm"] = f"{sensors[s]['height_final_mm']:.2f}"
@@ -119,6 +123,13 @@ def main():
                                         for q, c in enumerate(steps))
         line += f"; all the way down in {sum(all(x[q + 1] > x[q] for q in range(len(x) - 1)) for x in vals)}"
         line += f"; the top sensor turns least in {sum(x[0] < min(x[1:]) for x in vals)} of {n}"
+        # The top sensor's gap to the ram: the specimen's height less the sensor's top (its centre + 6 mm: the depth
+        # scene's 12 mm sensors); under 1 mm it is pressed against the plate, which carries it round.
+        gaps = [float(r["specimen_height_mm"]) - float(r[f"{SENSORS[0][0]}_height_mm"]) - 6.0
+                for r in sel if r.get("specimen_height_mm")]
+        if gaps:
+            line += (f"; the top sensor's gap to the ram {min(gaps):.1f}-{max(gaps):.1f} mm, under 1 mm in "
+                     f"{sum(g < 1.0 for g in gaps)} of {len(gaps)}")
         print(line)
         for seed, x, r in zip(*series[v], sel):
             print(f"  {seed}: " + " / ".join(f"{y:.2f}" for y in x) + f" deg, slope {slope(x):+.2f}; heights " +

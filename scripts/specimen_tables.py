@@ -33,7 +33,7 @@ def merge_table(path, columns, new, order):
         w = csv.DictWriter(f, fieldnames=columns, lineterminator="\n")
         w.writeheader()
         for k in keys:
-            w.writerow({c: rows[k][c] for c in columns})
+            w.writerow({c: rows[k].get(c, "") for c in columns})  # a column added later: empty in old rows
     os.replace(tmp, path)
     return rows, keys
 
