@@ -15,8 +15,9 @@
 // - the slip branch (four divisions and a square root) is computed only when a lane of the eight slides;
 // - R* and m* are read from the contact list where the engine keeps them (PairBatch::radius_eff, mass_eff, the same
 //   expressions computed at the list's rebuild): two divisions and the two gathers of mass fewer per eight contacts;
-// - with gathered rows (a mixed run), the stores are masked: a lane whose row is all zeros (a law outside the
-//   family) is left as it was, as the vectoriser's loop does with its blends.
+// - where some rows may be all zeros (a whole range of a mixture, World::pair_range), the stores are masked: a lane
+//   whose row is all zeros (a law outside the family) is left as it was, as the vectoriser's loop does with its
+//   blends.
 //
 // Built for AVX-512 F/VL/DQ/BW with a target pragma and called only when the processor has them
 // (hand_hertz_available()); hertz_kernel.cpp keeps the tails of fewer than eight contacts.
@@ -179,8 +180,9 @@ PAVEDEM_AVX512 __m512d row_value(const double* __restrict T, __m256i li, int fie
 }
 
 /// kRoll as in hertz_block (hertz_kernel.cpp): 0 no rolling resistance, 1 the constant model only, 2 both models
-/// (history slots 3-5 hold the epsd spring torque). kStride3: the history stride is 3, else b.stride.
-template <bool kUniform, bool kLoads, int kRoll, bool kStride3>
+/// (history slots 3-5 hold the epsd spring torque). kStride3: the history stride is 3, else b.stride. kSkip (with
+/// gathered rows only): some rows may be all zeros, laws outside the family whose contacts are left alone.
+template <bool kUniform, bool kLoads, int kRoll, bool kStride3, bool kSkip>
 void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* __restrict L,
             const double* __restrict T) {
   const double* __restrict X = b.x->data();
@@ -269,7 +271,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
     const __m512d damp = row_value<kUniform>(T, lrow, 2);
     // A contact of a law outside the family (its row all zeros, E* = 0) keeps what its own law writes: the stores
     // below leave its lanes alone.
-    const __mmask8 keep = kUniform ? __mmask8(0xff) : _mm512_cmp_pd_mask(E, zero, _CMP_NEQ_UQ);
+    const __mmask8 keep = kSkip ? _mm512_cmp_pd_mask(E, zero, _CMP_NEQ_UQ) : __mmask8(0xff);
     const __m512d a = _mm512_sqrt_pd(vmul(reff, ov));
     const __m512d sn = vmul(vmul(two, E), a), st = vmul(vmul(eight, G), a);
     const __m512d vn = dot(nx, ny, nz, vx, vy, vz);
@@ -332,11 +334,11 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
     fz = _mm512_maskz_mov_pd(in, fz);
     fn = _mm512_maskz_mov_pd(in, fn);
     if constexpr (kStride3)
-      store_triples<kUniform>(H + 3 * c, keep, hx, hy, hz);
+      store_triples<!kSkip>(H + 3 * c, keep, hx, hy, hz);
     else
-      store_strided<kUniform>(H + stride * c, stride, keep, hx, hy, hz);
+      store_strided<!kSkip>(H + stride * c, stride, keep, hx, hy, hz);
     const __m512d Fx = vsub(fx, vmul(fn, nx)), Fy = vsub(fy, vmul(fn, ny)), Fz = vsub(fz, vmul(fn, nz));
-    store_triples<kUniform>(F + 3 * c, keep, Fx, Fy, Fz);
+    store_triples<!kSkip>(F + 3 * c, keep, Fx, Fy, Fz);
     const __m512d cx = vsub(vmul(ny, Fz), vmul(nz, Fy)), cy = vsub(vmul(nz, Fx), vmul(nx, Fz)),
                   cz = vsub(vmul(nx, Fy), vmul(ny, Fx));
     __m512d tix = vmul(li, cx), tiy = vmul(li, cy), tiz = vmul(li, cz);
@@ -388,7 +390,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
                       ey = vadd(my, _mm512_maskz_mov_pd(~full, vmul(ncr, wy))),
                       ez = vadd(mz, _mm512_maskz_mov_pd(~full, vmul(ncr, wz)));
         const __mmask8 on_epsd = in & epsd;
-        store_strided<kUniform>(H + stride * c + 3, stride, keep, _mm512_maskz_mov_pd(on_epsd, mx),
+        store_strided<!kSkip>(H + stride * c + 3, stride, keep, _mm512_maskz_mov_pd(on_epsd, mx),
                                      _mm512_maskz_mov_pd(on_epsd, my), _mm512_maskz_mov_pd(on_epsd, mz));
         rx = _mm512_mask_blend_pd(epsd, rx, ex);
         ry = _mm512_mask_blend_pd(epsd, ry, ey);
@@ -405,15 +407,15 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
       tix = vadd(tix, rx), tiy = vadd(tiy, ry), tiz = vadd(tiz, rz);
       tjx = vsub(tjx, rx), tjy = vsub(tjy, ry), tjz = vsub(tjz, rz);
     }
-    store_triples<kUniform>(TI + 3 * c, keep, tix, tiy, tiz);
-    store_triples<kUniform>(TJ + 3 * c, keep, tjx, tjy, tjz);
-    store_kept<kUniform>(FN + c, keep, fn);
+    store_triples<!kSkip>(TI + 3 * c, keep, tix, tiy, tiz);
+    store_triples<!kSkip>(TJ + 3 * c, keep, tjx, tjy, tjz);
+    store_kept<!kSkip>(FN + c, keep, fn);
     if constexpr (kLoads) {
-      store_kept<kUniform>(SN + c, keep, _mm512_maskz_mov_pd(in, sn));
-      store_kept<kUniform>(CN + c, keep, _mm512_maskz_mov_pd(in, cn));
+      store_kept<!kSkip>(SN + c, keep, _mm512_maskz_mov_pd(in, sn));
+      store_kept<!kSkip>(CN + c, keep, _mm512_maskz_mov_pd(in, cn));
     }
-    store_kept<kUniform>(EN + c, keep, en);
-    if constexpr (kUniform)
+    store_kept<!kSkip>(EN + c, keep, en);
+    if constexpr (!kSkip)
       _mm_storel_epi64(reinterpret_cast<__m128i*>(A + c), _mm_maskz_mov_epi8(in, _mm_set1_epi8(1)));
     else
       _mm_mask_storeu_epi8(A + c, keep, _mm_maskz_mov_epi8(in, _mm_set1_epi8(1)));
@@ -421,37 +423,43 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
 }
 
 template <int kRoll, bool kStride3>
-void hertz8_any(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law, const double* rows) {
-  if (law) {
+void hertz8_any(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law, const double* rows,
+                bool skip) {
+  if (law && skip) {
     if (b.stiffness)
-      hertz8<false, true, kRoll, kStride3>(b, begin, end, law, rows);
+      hertz8<false, true, kRoll, kStride3, true>(b, begin, end, law, rows);
     else
-      hertz8<false, false, kRoll, kStride3>(b, begin, end, law, rows);
+      hertz8<false, false, kRoll, kStride3, true>(b, begin, end, law, rows);
+  } else if (law) {
+    if (b.stiffness)
+      hertz8<false, true, kRoll, kStride3, false>(b, begin, end, law, rows);
+    else
+      hertz8<false, false, kRoll, kStride3, false>(b, begin, end, law, rows);
   } else {
     if (b.stiffness)
-      hertz8<true, true, kRoll, kStride3>(b, begin, end, nullptr, rows);
+      hertz8<true, true, kRoll, kStride3, false>(b, begin, end, nullptr, rows);
     else
-      hertz8<true, false, kRoll, kStride3>(b, begin, end, nullptr, rows);
+      hertz8<true, false, kRoll, kStride3, false>(b, begin, end, nullptr, rows);
   }
 }
 
 }  // namespace
 
 std::size_t hand_hertz(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law,
-                       const double* rows, int roll) {
+                       const double* rows, int roll, bool skip) {
   const std::size_t n = (end - begin) / 8 * 8;
   if (n == 0) return begin;
   const bool s3 = b.stride == 3;
   if (roll == 0 && s3)
-    hertz8_any<0, true>(b, begin, begin + n, law, rows);
+    hertz8_any<0, true>(b, begin, begin + n, law, rows, skip);
   else if (roll == 0)
-    hertz8_any<0, false>(b, begin, begin + n, law, rows);
+    hertz8_any<0, false>(b, begin, begin + n, law, rows, skip);
   else if (roll == 1 && s3)
-    hertz8_any<1, true>(b, begin, begin + n, law, rows);
+    hertz8_any<1, true>(b, begin, begin + n, law, rows, skip);
   else if (roll == 1)
-    hertz8_any<1, false>(b, begin, begin + n, law, rows);
+    hertz8_any<1, false>(b, begin, begin + n, law, rows, skip);
   else
-    hertz8_any<2, false>(b, begin, begin + n, law, rows);
+    hertz8_any<2, false>(b, begin, begin + n, law, rows, skip);
   return begin + n;
 }
 
@@ -460,7 +468,8 @@ std::size_t hand_hertz(const PairBatch& b, std::size_t begin, std::size_t end, c
 #else
 
 bool hand_hertz_available() { return false; }
-std::size_t hand_hertz(const PairBatch&, std::size_t begin, std::size_t, const std::int16_t*, const double*, int) {
+std::size_t hand_hertz(const PairBatch&, std::size_t begin, std::size_t, const std::int16_t*, const double*, int,
+                       bool) {
   return begin;
 }
 

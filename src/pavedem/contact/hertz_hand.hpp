@@ -18,10 +18,11 @@ bool hand_hertz_available();
 void set_hand_kernels(bool on);
 /// Evaluates contacts [begin, begin + 8 k) of `b`, the largest multiple of eight that fits in [begin, end), with the
 /// Hertz family's row `rows` (law null) or rows + kFamilyRow * law[c]. `roll` as hertz_kernel.cpp's rolling_in():
-/// 0 no law has rolling resistance, 1 the constant model only, 2 epsd as well (b.stride >= 6). Returns where it
-/// stopped: the caller evaluates the rest.
+/// 0 no law has rolling resistance, 1 the constant model only, 2 epsd as well (b.stride >= 6). `skip` (with `law`):
+/// some rows are all zeros, laws outside the family whose contacts it leaves as they are. Returns where it stopped:
+/// the caller evaluates the rest.
 std::size_t hand_hertz(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law,
-                       const double* rows, int roll);
+                       const double* rows, int roll, bool skip);
 
 }  // namespace detail
 }  // namespace pavedem

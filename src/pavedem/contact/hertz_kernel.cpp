@@ -39,8 +39,9 @@ constexpr std::size_t kBlock = 64;
 /// from the batch. kLoads: the batch wants stiffness and damping (PairBatch::stiffness not null). kUniform: every
 /// contact uses `rows`; otherwise contact c uses rows + kFamilyRow * L[c]. kRoll: 0 no rolling resistance; 1 the
 /// constant model only (no history slots for it: the stride may be 3); 2 both models, history slots 3-5 holding the
-/// epsd spring torque. A law with mu_r = 0 gets exact zeros from the rolling pass.
-template <long kStride, bool kLoads, bool kUniform, int kRoll>
+/// epsd spring torque. A law with mu_r = 0 gets exact zeros from the rolling pass. kSkip: some rows may be all zeros
+/// (laws outside the family), whose contacts are left as they are.
+template <long kStride, bool kLoads, bool kUniform, int kRoll, bool kSkip>
 [[gnu::always_inline]] inline void hertz_block(const PairBatch& b, std::size_t c0, std::size_t m,
                                                const std::int16_t* __restrict L, const double* __restrict T) {
   static_assert(kRoll == 0 || kStride == 0, "the rolling pass takes the stride from the batch");
@@ -122,7 +123,7 @@ template <long kStride, bool kLoads, bool kUniform, int kRoll>
     const double shear_ratio = PAVEDEM_ROW(q, kShear), mu = PAVEDEM_ROW(q, kMu);
     // A contact of a law outside the family (its row all zeros, E* = 0) keeps what its own law writes: every store
     // below puts back the value already there (a blend, which vectorises without masked stores).
-    const bool keep = kUniform || PAVEDEM_ROW(q, kE) != 0.0;
+    const bool keep = !kSkip || kUniform || PAVEDEM_ROW(q, kE) != 0.0;
     double fn = bfn[q];
     // Tangential spring: rotated into the tangent plane keeping its length, advanced, capped (tangential.hpp).
     double hx = H[stride * c], hy = H[stride * c + 1], hz = H[stride * c + 2];
@@ -190,7 +191,7 @@ template <long kStride, bool kLoads, bool kUniform, int kRoll>
 #pragma omp simd
     for (std::size_t q = 0; q < m; ++q) {
       const std::size_t c = c0 + q;
-      const bool in = bin[q] != 0.0, keep = kUniform || PAVEDEM_ROW(q, kE) != 0.0;
+      const bool in = bin[q] != 0.0, keep = !kSkip || kUniform || PAVEDEM_ROW(q, kE) != 0.0;
       const double nx = bnx[q], ny = bny[q], nz = bnz[q], reff = bre[q], fn = bfn[q], sn = bsn[q];
       const double mu_r = PAVEDEM_ROW(q, kMuR), cr = PAVEDEM_ROW(q, kCr);
       const bool epsd = kRoll == 2 && PAVEDEM_ROW(q, kEpsd) != 0.0;  // kRoll 1: the constant model only
@@ -255,7 +256,7 @@ inline bool one_law(const std::int16_t* L, std::size_t c0, std::size_t m) {
   return true;
 }
 
-template <long kStride, bool kLoads, int kRoll>
+template <long kStride, bool kLoads, int kRoll, bool kSkip>
 [[gnu::always_inline]] inline void hertz_run(const PairBatch& b, std::size_t begin, std::size_t end,
                                              const std::int16_t* L, const double* rows) {
   const std::uint32_t* J = b.j;
@@ -274,45 +275,61 @@ template <long kStride, bool kLoads, int kRoll>
       __builtin_prefetch(b.mass + j);
     }
     if (!L)
-      hertz_block<kStride, kLoads, true, kRoll>(b, c0, m, nullptr, rows);
+      hertz_block<kStride, kLoads, true, kRoll, false>(b, c0, m, nullptr, rows);
     else if (one_law(L, c0, m)) {
       const double* row = rows + kFamilyRow * L[c0];
-      if (row[kE] != 0.0) hertz_block<kStride, kLoads, true, kRoll>(b, c0, m, nullptr, row);  // else: an outsider's
+      if (row[kE] != 0.0) hertz_block<kStride, kLoads, true, kRoll, false>(b, c0, m, nullptr, row);  // else: an outsider's
     } else
-      hertz_block<kStride, kLoads, false, kRoll>(b, c0, m, L, rows);
+      hertz_block<kStride, kLoads, false, kRoll, kSkip>(b, c0, m, L, rows);
   }
 }
 
 PAVEDEM_CLONES void hertz_stride3(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
-                                  const double* rows) {
-  if (b.stiffness)
-    hertz_run<3, true, 0>(b, begin, end, L, rows);
+    const double* rows, bool skip) {
+  if (skip && b.stiffness)
+    hertz_run<3, true, 0, true>(b, begin, end, L, rows);
+  else if (skip)
+    hertz_run<3, false, 0, true>(b, begin, end, L, rows);
+  else if (b.stiffness)
+    hertz_run<3, true, 0, false>(b, begin, end, L, rows);
   else
-    hertz_run<3, false, 0>(b, begin, end, L, rows);
+    hertz_run<3, false, 0, false>(b, begin, end, L, rows);
 }
 
 PAVEDEM_CLONES void hertz_any(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
-                              const double* rows) {
-  if (b.stiffness)
-    hertz_run<0, true, 0>(b, begin, end, L, rows);
+    const double* rows, bool skip) {
+  if (skip && b.stiffness)
+    hertz_run<0, true, 0, true>(b, begin, end, L, rows);
+  else if (skip)
+    hertz_run<0, false, 0, true>(b, begin, end, L, rows);
+  else if (b.stiffness)
+    hertz_run<0, true, 0, false>(b, begin, end, L, rows);
   else
-    hertz_run<0, false, 0>(b, begin, end, L, rows);
+    hertz_run<0, false, 0, false>(b, begin, end, L, rows);
 }
 
 PAVEDEM_CLONES void hertz_rolling(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
-                                  const double* rows) {
-  if (b.stiffness)
-    hertz_run<0, true, 2>(b, begin, end, L, rows);
+    const double* rows, bool skip) {
+  if (skip && b.stiffness)
+    hertz_run<0, true, 2, true>(b, begin, end, L, rows);
+  else if (skip)
+    hertz_run<0, false, 2, true>(b, begin, end, L, rows);
+  else if (b.stiffness)
+    hertz_run<0, true, 2, false>(b, begin, end, L, rows);
   else
-    hertz_run<0, false, 2>(b, begin, end, L, rows);
+    hertz_run<0, false, 2, false>(b, begin, end, L, rows);
 }
 
-PAVEDEM_CLONES void hertz_rolling_constant(const PairBatch& b, std::size_t begin, std::size_t end,
-                                           const std::int16_t* L, const double* rows) {
-  if (b.stiffness)
-    hertz_run<0, true, 1>(b, begin, end, L, rows);
+PAVEDEM_CLONES void hertz_rolling_constant(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
+    const double* rows, bool skip) {
+  if (skip && b.stiffness)
+    hertz_run<0, true, 1, true>(b, begin, end, L, rows);
+  else if (skip)
+    hertz_run<0, false, 1, true>(b, begin, end, L, rows);
+  else if (b.stiffness)
+    hertz_run<0, true, 1, false>(b, begin, end, L, rows);
   else
-    hertz_run<0, false, 1>(b, begin, end, L, rows);
+    hertz_run<0, false, 1, false>(b, begin, end, L, rows);
 }
 
 /// The rolling resistance the run can meet (kRoll of hertz_block): 0 none, 1 the constant model only, 2 epsd as
@@ -330,18 +347,22 @@ int rolling_in(const PairBatch& b, const double* rows, int nrows) {
 void hertz_family_kernel(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
                          const double* rows, int nrows) {
   const int roll = rolling_in(b, rows, L ? nrows : 1);
+  // Whether a row is all zeros (E* = 0: a law outside the family, whose contacts stay as they are). Only then do the
+  // kernels test each contact's row before storing.
+  bool skip = false;
+  for (int l = 0; L && l < nrows; ++l) skip = skip || rows[kFamilyRow * l + kE] == 0.0;
   // The hand-written AVX-512 kernel takes whole groups of eight contacts, this file's loop the rest: the same
   // operations on every contact, so the split does not change a result.
-  const std::size_t mid = detail::hand_hertz_available() ? detail::hand_hertz(b, begin, end, L, rows, roll) : begin;
+  const std::size_t mid = detail::hand_hertz_available() ? detail::hand_hertz(b, begin, end, L, rows, roll, skip) : begin;
   if (mid == end) return;
   if (roll == 2)
-    hertz_rolling(b, mid, end, L, rows);
+    hertz_rolling(b, mid, end, L, rows, skip);
   else if (roll == 1)
-    hertz_rolling_constant(b, mid, end, L, rows);
+    hertz_rolling_constant(b, mid, end, L, rows, skip);
   else if (b.stride == 3)
-    hertz_stride3(b, mid, end, L, rows);
+    hertz_stride3(b, mid, end, L, rows, skip);
   else
-    hertz_any(b, mid, end, L, rows);
+    hertz_any(b, mid, end, L, rows, skip);
 }
 
 const PairFamily kHertzFamily{hertz_family_kernel};
