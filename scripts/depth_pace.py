@@ -141,7 +141,7 @@ def main():
     plt = pyplot()
     if plt is None or not series:
         return
-    fig, axes = plt.subplots(1, len(series), figsize=(4 * len(series) + 1, 3.8), sharey=True, squeeze=False)
+    fig, axes = plt.subplots(1, len(series), figsize=(4 * len(series) + 2, 3.8), sharey=True, squeeze=False)
     depths = [d for _, d in SENSORS]
     # A sensor that rolls freely (one turned 123 deg per cycle) would squash the others: the axis stops at 1.15
     # times the largest value within 5 times the median, and a value above is drawn at the edge and labelled.
@@ -160,7 +160,7 @@ def main():
         ax.set_xticks(depths)
         ax.set_ylim(0.0, top)
     axes[0][0].set_ylabel("stabilised relative rotation (deg)")
-    axes[0][-1].legend(fontsize=6, loc="upper left")
+    axes[0][-1].legend(fontsize=6, loc="upper left", bbox_to_anchor=(1.02, 1.0))  # outside: off the data
     fig.suptitle("Seed 000, Fig. 9: stabilised relative rotation growing with depth?", fontsize=10)
     fig.tight_layout()
     fig.savefig(PNG, dpi=120)
