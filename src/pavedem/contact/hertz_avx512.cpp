@@ -391,7 +391,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
                       ez = vadd(mz, _mm512_maskz_mov_pd(~full, vmul(ncr, wz)));
         const __mmask8 on_epsd = in & epsd;
         store_strided<!kSkip>(H + stride * c + 3, stride, keep, _mm512_maskz_mov_pd(on_epsd, mx),
-                                     _mm512_maskz_mov_pd(on_epsd, my), _mm512_maskz_mov_pd(on_epsd, mz));
+                              _mm512_maskz_mov_pd(on_epsd, my), _mm512_maskz_mov_pd(on_epsd, mz));
         rx = _mm512_mask_blend_pd(epsd, rx, ex);
         ry = _mm512_mask_blend_pd(epsd, ry, ey);
         rz = _mm512_mask_blend_pd(epsd, rz, ez);

@@ -284,52 +284,39 @@ template <long kStride, bool kLoads, int kRoll, bool kSkip>
   }
 }
 
-PAVEDEM_CLONES void hertz_stride3(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
-    const double* rows, bool skip) {
+/// hertz_run with the batch's stiffness and damping wanted or not and with rows of zeros possible or not.
+template <long kStride, int kRoll>
+[[gnu::always_inline]] inline void hertz_variants(const PairBatch& b, std::size_t begin, std::size_t end,
+                                                  const std::int16_t* L, const double* rows, bool skip) {
   if (skip && b.stiffness)
-    hertz_run<3, true, 0, true>(b, begin, end, L, rows);
+    hertz_run<kStride, true, kRoll, true>(b, begin, end, L, rows);
   else if (skip)
-    hertz_run<3, false, 0, true>(b, begin, end, L, rows);
+    hertz_run<kStride, false, kRoll, true>(b, begin, end, L, rows);
   else if (b.stiffness)
-    hertz_run<3, true, 0, false>(b, begin, end, L, rows);
+    hertz_run<kStride, true, kRoll, false>(b, begin, end, L, rows);
   else
-    hertz_run<3, false, 0, false>(b, begin, end, L, rows);
+    hertz_run<kStride, false, kRoll, false>(b, begin, end, L, rows);
+}
+
+// One function per stride and rolling model, each cloned for AVX-512 and any x86-64 (PAVEDEM_CLONES).
+PAVEDEM_CLONES void hertz_stride3(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
+                                  const double* rows, bool skip) {
+  hertz_variants<3, 0>(b, begin, end, L, rows, skip);
 }
 
 PAVEDEM_CLONES void hertz_any(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
-    const double* rows, bool skip) {
-  if (skip && b.stiffness)
-    hertz_run<0, true, 0, true>(b, begin, end, L, rows);
-  else if (skip)
-    hertz_run<0, false, 0, true>(b, begin, end, L, rows);
-  else if (b.stiffness)
-    hertz_run<0, true, 0, false>(b, begin, end, L, rows);
-  else
-    hertz_run<0, false, 0, false>(b, begin, end, L, rows);
+                              const double* rows, bool skip) {
+  hertz_variants<0, 0>(b, begin, end, L, rows, skip);
 }
 
 PAVEDEM_CLONES void hertz_rolling(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
-    const double* rows, bool skip) {
-  if (skip && b.stiffness)
-    hertz_run<0, true, 2, true>(b, begin, end, L, rows);
-  else if (skip)
-    hertz_run<0, false, 2, true>(b, begin, end, L, rows);
-  else if (b.stiffness)
-    hertz_run<0, true, 2, false>(b, begin, end, L, rows);
-  else
-    hertz_run<0, false, 2, false>(b, begin, end, L, rows);
+                                  const double* rows, bool skip) {
+  hertz_variants<0, 2>(b, begin, end, L, rows, skip);
 }
 
-PAVEDEM_CLONES void hertz_rolling_constant(const PairBatch& b, std::size_t begin, std::size_t end, const std::int16_t* L,
-    const double* rows, bool skip) {
-  if (skip && b.stiffness)
-    hertz_run<0, true, 1, true>(b, begin, end, L, rows);
-  else if (skip)
-    hertz_run<0, false, 1, true>(b, begin, end, L, rows);
-  else if (b.stiffness)
-    hertz_run<0, true, 1, false>(b, begin, end, L, rows);
-  else
-    hertz_run<0, false, 1, false>(b, begin, end, L, rows);
+PAVEDEM_CLONES void hertz_rolling_constant(const PairBatch& b, std::size_t begin, std::size_t end,
+                                           const std::int16_t* L, const double* rows, bool skip) {
+  hertz_variants<0, 1>(b, begin, end, L, rows, skip);
 }
 
 /// The rolling resistance the run can meet (kRoll of hertz_block): 0 none, 1 the constant model only, 2 epsd as
