@@ -32,7 +32,7 @@ import os
 import statistics as st
 import sys
 
-from specimen_tables import merge_table, print_paired, pyplot, seed_key, sign_test_p
+from specimen_tables import VARIANT_LABELS, merge_table, print_paired, pyplot, seed_key, sign_test_p
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Per series (as scripts/depth_series.sh sets them up: change both together): the run folder under RUNS_DIR, which
@@ -53,8 +53,7 @@ def use_series(name):
 
 
 use_series("full")
-VARIANTS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8", "B8": "speed-up 8, Burger's mastic",
-            "V8": "B8, mastic viscosities / 8"}
+VARIANTS = {v: VARIANT_LABELS[v] for v in ("U1", "S8", "B8", "V8")}
 
 
 def found_rows(runs):

@@ -27,7 +27,7 @@ import os
 import statistics as st
 import sys
 
-from specimen_tables import merge_table, print_paired, pyplot, seed_key, sign_test_p
+from specimen_tables import VARIANT_LABELS, merge_table, print_paired, pyplot, seed_key, sign_test_p
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CSV = os.path.join(ROOT, "docs", "data", "sensors_pace.csv")
@@ -38,8 +38,6 @@ COLUMNS = ["specimen_seed", "variant", "upper_stabilised_deg", "lower_stabilised
 FOLDERS = {"U1": ("validate_scaling", "U1_s"), "S8": ("dashpot", "S8_s"), "D8": ("dashpot", "D8_s"),
            "B8": ("burgers", "B8_s"), "V8": ("burgers", "V8_s")}
 ORDER = {"U1": 0, "S8": 1, "D8": 2, "B8": 3, "V8": 4}
-LABELS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8", "D8": "speed-up 8, damping / 8",
-          "B8": "speed-up 8, Burger's mastic", "V8": "B8, mastic viscosities / 8"}
 
 
 def found_rows(runs):
@@ -138,7 +136,7 @@ def main():
     for x, v in enumerate(ORDER):
         if v not in stats:
             continue
-        label = LABELS[v]
+        label = VARIANT_LABELS[v]
         d = stats[v][3]
         ax.scatter([x] * len(d), d, alpha=0.7, label=f"{label}: {sum(y > 0 for y in d)} of {len(d)} above 0")
         m = st.mean(d)

@@ -1,10 +1,15 @@
 """What the replicate-specimen summaries share (scripts/sensors_pace.py, scripts/depth_pace.py): the order of
 specimen seeds, the one-sided sign test, and the merge of a run's rows into a table under docs/data/ kept across
-machines (a row found again replaces the old one; rows whose runs are not here are kept)."""
+machines (a row found again replaces the old one; rows whose runs are not here are kept), and the variants' names.
+"""
 import csv
 import math
 import os
 import statistics as st
+
+# What each variant of the replicate runs is, for the tables' and plots' labels.
+VARIANT_LABELS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8", "D8": "speed-up 8, damping / 8",
+                  "B8": "speed-up 8, Burger's mastic", "V8": "B8, mastic viscosities / 8"}
 
 
 def seed_key(s):

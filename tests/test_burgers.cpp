@@ -513,13 +513,15 @@ TEST(Burgers, MixtureStepsTheSameWholeOrRunByRunAndOnTwoThreads) {
   // The list is the kind the whole-range pass is for: Hertz-Mindlin at least a quarter, in runs under 16 on average.
   const ContactSet& c = whole.particle_contacts();
   const auto& laws = whole.interactions.laws();
+  std::vector<bool> member(laws.size());
+  for (std::size_t l = 0; l < laws.size(); ++l) {
+    double row[kFamilyRow];
+    member[l] = laws[l]->pair_family(row) != nullptr;
+  }
   std::size_t members = 0, runs = 0;
   for (std::size_t k = 0; k < c.size(); ++k) {
-    double row[kFamilyRow];
-    const bool in = laws[c.law[k]]->pair_family(row) != nullptr;
-    const bool before = k > 0 && laws[c.law[k - 1]]->pair_family(row) != nullptr;
-    members += in;
-    runs += in && !before;
+    members += member[c.law[k]];
+    runs += member[c.law[k]] && !(k > 0 && member[c.law[k - 1]]);
   }
   EXPECT_GE(4 * members, c.size());
   EXPECT_LT(members, 16 * runs);

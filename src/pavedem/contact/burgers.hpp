@@ -68,7 +68,7 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
     double inv_km_n, k_k_n, inv_km_s, k_k_s;  ///< 1 / K_m and K_k, normal and shear, at unit length
   };
 
-  explicit BurgersLaw(const Params& p) : p_(p), unit_(unit_step(0.0)) {}
+  explicit BurgersLaw(const Params& p) : p_(p) {}
   std::string_view name() const override { return "burgers"; }
   /// Shear element force (3), shear Kelvin displacement (3), normal element force, normal Kelvin displacement.
   int history_size() const override { return 8; }
@@ -179,7 +179,7 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
     }
   }
   Params p_;
-  UnitStep unit_;         ///< unit_step(unit_dt_)
+  UnitStep unit_{};       ///< unit_step(unit_dt_)
   double unit_dt_ = 0.0;  ///< the dt of the last set_time_step(); 0: none
 };
 
