@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pavedem/core/simd.hpp"
 #include "pavedem/core/thread_slots.hpp"
 
 namespace pavedem {
@@ -668,13 +669,20 @@ void World::compute_forces(bool kick) {
     if (nt > 1) {
 #pragma omp barrier
       // Every contact is done now: the particles that waited for an earlier thread's contacts, each by its own thread.
-      // (The stores of their kick are prefetched ahead: another core has just read these particles.)
-      constexpr std::size_t kPrefetch = 16;
+      // Another core has just read their position, velocity and spin, so their lines are taken back ahead of the
+      // kick's stores and of the next drift's (a write prefetch invalidates the other core's copies early), and the
+      // leading sums, written by the other core, are fetched further ahead.
+      constexpr std::size_t kPrefetch = 16, kPrefetchLead = 32;
       const std::vector<LeadingSum>& lead = leading_[t];
-      for (std::size_t q = 0; q < lead.size(); ++q) {
-        if (q + kPrefetch < lead.size()) {
-          __builtin_prefetch(&P.v[lead[q + kPrefetch].p], 1);
-          __builtin_prefetch(&P.omega[lead[q + kPrefetch].p], 1);
+      const std::size_t nl = lead.size();
+      for (std::size_t q = 0; q < std::min(nl, kPrefetchLead); ++q) __builtin_prefetch(&lead[q], 0);
+      for (std::size_t q = 0; q < nl; ++q) {
+        if (q + kPrefetchLead < nl) __builtin_prefetch(&lead[q + kPrefetchLead], 0);
+        if (q + kPrefetch < nl) {
+          const std::uint32_t ahead = lead[q + kPrefetch].p;
+          prefetch_vec3_for_write(&P.v[ahead]);
+          prefetch_vec3_for_write(&P.omega[ahead]);
+          prefetch_vec3_for_write(&P.x[ahead]);
         }
         sum_particle_from(lead[q].p, lead[q].s, lead[q].f, lead[q].t, kick);
       }
