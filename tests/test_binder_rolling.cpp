@@ -2,11 +2,13 @@
 // film derived from a binder content; and, for every law, that a mirrored history continues the same contact seen
 // from the other particle (particles are renumbered during runs).
 #include <gtest/gtest.h>
+#include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -386,7 +388,10 @@ namespace {
 
 /// A mixture poured into a box and left to settle: two materials, three Hertz-Mindlin laws of one family, stone
 /// against stone with epsd rolling resistance, ball against ball with the constant model, stone against ball without.
-World mixed_bed() {
+/// `whole` sets World::pair_range()'s whole-range passes for the settling (with every law in the family, each
+/// chunk's range goes to the family kernel whole; without, it is scanned for runs).
+World mixed_bed(int steps = 5000, bool whole = true) {
+  detail::set_whole_family_passes(whole);
   World w;
   add_material(w, "stone", 2650, 5e7, 0.25);
   add_material(w, "ball", 2150, 2e7, 0.35);
@@ -402,11 +407,35 @@ World mixed_bed() {
   Rng rng(17);
   pour_two_materials(w, L, 1200, 3, 0.0018, 2650, 0.0009, 2150, rng);
   w.initialize(0.2 * w.critical_time_step());
-  for (int k = 0; k < 5000; ++k) w.step();
+  for (int k = 0; k < steps; ++k) w.step();
+  detail::set_whole_family_passes(true);
   return w;
 }
 
 }  // namespace
+
+TEST(Rolling, MixtureOfOneFamilyStepsTheSameWholeOrRunByRun) {
+  // With every law in the Hertz family, World::pair_range() hands each range to the family kernel whole, without
+  // looking for where the laws change along it: the same bits as the runs of one law at a time, and on two threads.
+  RestoreThreadCount restore;
+  omp_set_num_threads(1);
+  const World runs = mixed_bed(3000, false);
+  const World whole = mixed_bed(3000, true);
+  omp_set_num_threads(2);
+  const World two = mixed_bed(3000, true);
+  const ContactSet& c = whole.particle_contacts();
+  std::size_t switches = 0;
+  for (std::size_t k = 1; k < c.size(); ++k) switches += c.law[k] != c.law[k - 1];
+  EXPECT_GT(switches, c.size() / 10) << "the laws should alternate along the list";
+  for (const World* w : {&whole, &two}) {
+    ASSERT_EQ(w->particles.size(), runs.particles.size());
+    for (std::size_t p = 0; p < runs.particles.size(); ++p) {
+      ASSERT_EQ(std::memcmp(&w->particles.x[p], &runs.particles.x[p], sizeof(Vec3)), 0) << p;
+      ASSERT_EQ(std::memcmp(&w->particles.v[p], &runs.particles.v[p], sizeof(Vec3)), 0) << p;
+      ASSERT_EQ(std::memcmp(&w->particles.omega[p], &runs.particles.omega[p], sizeof(Vec3)), 0) << p;
+    }
+  }
+}
 
 TEST(Rolling, HertzFamilyKernelMatchesTheScalarLawsOnAMixture) {
   // The Hertz family's vector kernel (contact/hertz_kernel.cpp) over a whole mixed run of contacts, gathering each

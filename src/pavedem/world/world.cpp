@@ -106,7 +106,11 @@ void World::prepare_laws() {
     only_family_ = f;
   }
   // Whole-range passes are for a family among other laws: with every law in it, its runs are the whole range.
-  if (std::find(law_family_.begin(), law_family_.end(), nullptr) == law_family_.end()) only_family_ = nullptr;
+  every_family_ = nullptr;
+  if (std::find(law_family_.begin(), law_family_.end(), nullptr) == law_family_.end()) {
+    every_family_ = only_family_;
+    only_family_ = nullptr;
+  }
 }
 
 void World::initialize(double dt) {
@@ -362,6 +366,16 @@ void World::pair_range(const PairBatch& batch, std::size_t a, std::size_t end) c
   // batch kernel (one virtual call per run).
   const auto& laws = interactions.laws();
   const std::int16_t* law = pp_.law.data();
+  if (every_family_ && g_whole_family_passes) {
+    // Every law in one family (a mixture of stones and mastic with Hertz-Mindlin laws): the range is one run, and
+    // scanning it for where its laws change cost more than the kernel's reading each contact's row (its branch on
+    // the law mispredicts where two laws alternate). With one law, the kernel reads that law's row only.
+    if (end > a) {
+      if (laws.size() == 1) every_family_->kernel(batch, a, end, nullptr, family_rows_.data(), 1);
+      else every_family_->kernel(batch, a, end, law, family_rows_.data(), static_cast<int>(laws.size()));
+    }
+    return;
+  }
   if (only_family_ && g_whole_family_passes && end > a) {
     // Where a family's contacts alternate with other laws' (stones with Hertz-Mindlin among mastic with Burger's
     // law), its runs are a few contacts long and its vector kernel runs mostly on its scalar tails. Then the

@@ -164,6 +164,9 @@ class World {
   // more than one, or every law in it): pair_range() may then pass it a whole mixed range, in which the other laws'
   // rows are zeros (PairFamily).
   const PairFamily* only_family_ = nullptr;
+  // The batch family that holds every law of the scene, else null: pair_range() then hands it any range whole, with
+  // no scan of the laws along it.
+  const PairFamily* every_family_ = nullptr;
   NeighborSearch search_;
   std::vector<PairKey> keys_;
   ContactSet pp_{false}, pw_;  // particle pairs feed no servo: no stiffness or damping kept
