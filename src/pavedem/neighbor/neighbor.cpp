@@ -108,9 +108,12 @@ void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>
         for (std::int32_t cy = li[1]; cy <= hi_[3 * i + 1]; ++cy)
           for (std::int32_t cx = li[0]; cx <= hi_[3 * i]; ++cx) {
             const std::size_t c = (static_cast<std::size_t>(cz) * ny + cy) * nx + cx;
-            for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-              const std::uint32_t j = cell_items_[s];
-              if (j <= i) continue;
+            // A cell lists its particles in increasing index: its partners j > i are its last entries, taken
+            // from the end down to the first j <= i (no branch on each entry's side of i).
+            const std::uint32_t s0 = cell_start_[c];
+            for (std::uint32_t s = cell_start_[c + 1]; s > s0;) {
+              const std::uint32_t j = cell_items_[--s];
+              if (j <= i) break;
               const std::int32_t* lj = &lo_[3 * j];
               if (std::max(li[0], lj[0]) != cx || std::max(li[1], lj[1]) != cy || std::max(li[2], lj[2]) != cz)
                 continue;
