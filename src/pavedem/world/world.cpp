@@ -491,10 +491,15 @@ void World::set_pair_constants(std::size_t k) {
     t -= visc * P.inertia[p].cwiseProduct(P.omega[p]);
   }
   if (alpha > 0.0) {
-    // Local non-viscous damping: each component reduced by alpha |F| against the direction of motion.
+    // Local non-viscous damping: each component reduced by alpha |F| against the direction of motion. The sign of
+    // the motion as a number (1, -1, or 0 at rest, which leaves the component as it is: x - 0 is x), not as a
+    // branch: the signs change from particle to particle, and the branches mispredicted (a tenth of the main job's
+    // time).
     for (int c = 0; c < 3; ++c) {
-      if (P.v[p][c] != 0.0) f[c] -= alpha * std::abs(f[c]) * (P.v[p][c] > 0.0 ? 1.0 : -1.0);
-      if (P.omega[p][c] != 0.0) t[c] -= alpha * std::abs(t[c]) * (P.omega[p][c] > 0.0 ? 1.0 : -1.0);
+      const double sv = static_cast<double>((P.v[p][c] > 0.0) - (P.v[p][c] < 0.0));
+      const double sw = static_cast<double>((P.omega[p][c] > 0.0) - (P.omega[p][c] < 0.0));
+      f[c] -= alpha * std::abs(f[c]) * sv;
+      t[c] -= alpha * std::abs(t[c]) * sw;
     }
   }
   P.force[p] = f;
