@@ -137,9 +137,9 @@ TEST(Neighbor, ThreadSlotsKeepTheSerialOrder) {
   for (int k = 0; k < 4; ++k) EXPECT_EQ(start[k], item[k]) << k;
 }
 
-TEST(Neighbor, ListsAreRebuiltBeforeAnyParticleMovesHalfTheSkin) {
-  // No particle may move more than half the skin from where it was at the last rebuild before the lists are
-  // rebuilt (World::needs_rebuild), else a pair closing in from outside the lists would be missed. A pour at
+TEST(Neighbor, ListsAreRebuiltBeforeAnyTwoParticlesTogetherMoveTheSkin) {
+  // No two particles may together move more than the skin from where they were at the last rebuild before the lists
+  // are rebuilt (World::needs_rebuild), else a pair closing in from outside the lists would be missed. A pour at
   // 0.3 m/s with a fixed skin of 20 um rebuilds every few steps; the reference positions are taken, by id, after
   // each step that rebuilt (nothing moves a particle after the rebuild within a step).
   const RestoreThreadCount restore;
@@ -161,13 +161,35 @@ TEST(Neighbor, ListsAreRebuiltBeforeAnyParticleMovesHalfTheSkin) {
         take_ref();
         continue;
       }
-      for (std::size_t id = 0; id < n; ++id)
-        worst = std::max(worst, (w.particles.x[w.index_of_id(static_cast<std::int64_t>(id))] - ref[id]).norm());
+      double first = 0.0, second = 0.0;
+      for (std::size_t id = 0; id < n; ++id) {
+        const double d = (w.particles.x[w.index_of_id(static_cast<std::int64_t>(id))] - ref[id]).norm();
+        if (d > first) second = first, first = d;
+        else if (d > second) second = d;
+      }
+      worst = std::max(worst, first + second);
     }
     EXPECT_GT(w.rebuilds(), 100u) << threads << " threads";
-    EXPECT_LE(worst, 0.5 * skin) << threads << " threads";
-    EXPECT_GT(worst, 0.3 * skin) << threads << " threads: the bound is loose";
+    EXPECT_LE(worst, skin) << threads << " threads";
+    EXPECT_GT(worst, 0.6 * skin) << threads << " threads: the bound is loose";
   }
+}
+
+TEST(Neighbor, OneFastParticleGoesTheWholeSkinBetweenRebuilds) {
+  // Two spheres far apart in empty space, one at rest and one at 1 m/s: nothing can meet the fast one but what it
+  // approaches, so the lists are rebuilt once it has moved the skin (less the other's zero displacement), not half
+  // the skin: 1 m/s x 4000 steps of 1e-6 s = 4 mm with a skin of 0.1 mm is 40 rebuilds (80 at half the skin).
+  World w;
+  add_material(w, "glass", 2500, 1e7, 0.25);
+  w.interactions.set(0, 0, std::make_unique<HertzMindlinLaw>(w.materials[0], w.materials[0], 0.5, 0.5));
+  w.particles.add_sphere(Vec3(0, 0, 0), 0.001, 2500, 0, Vec3(1.0, 0, 0), Vec3::Zero());
+  w.particles.add_sphere(Vec3(0, 0.05, 0), 0.001, 2500, 0, Vec3::Zero(), Vec3::Zero());
+  w.settings.gravity = Vec3::Zero();
+  w.settings.skin = 1e-4;
+  w.initialize(1e-6);
+  const std::uint64_t start = w.rebuilds();
+  for (int s = 0; s < 4000; ++s) w.step();
+  EXPECT_NEAR(static_cast<double>(w.rebuilds() - start), 40.0, 1.0);
 }
 
 TEST(Neighbor, SmallParticlesDoNotScanTheWholeCellOfALargeOne) {

@@ -342,7 +342,22 @@ void World::build_adjacency() {
 
 bool World::needs_rebuild(double d2max) const {
   const double dp = std::sqrt(d2max);
-  if (2.0 * dp > skin_) return true;
+  // A pair outside the lists was at least the skin apart (beyond its reach) at the last rebuild: it can touch only
+  // once the two have moved the skin between them, which the two largest displacements bound. So one fast particle
+  // (a mastic ball rattling in a void) may go up to the skin less the second largest before the lists are rebuilt,
+  // not half the skin.
+  if (2.0 * dp > skin_) {
+    const std::size_t n = particles.size();
+    double first = 0.0, second = 0.0;
+    for (std::size_t p = 0; p < n; ++p) {
+      const double d2 = (particles.x[p] - x_ref_[p]).squaredNorm();
+      if (d2 > second) {
+        second = std::min(d2, first);
+        first = std::max(d2, first);
+      }
+    }
+    if (std::sqrt(first) + std::sqrt(second) > skin_) return true;
+  }
   double dw = 0.0;
   for (std::size_t w = 0; w < walls.size(); ++w) {
     const double angle = walls[w].orientation.angularDistance(wall_q_ref_[w]);

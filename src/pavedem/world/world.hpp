@@ -4,7 +4,7 @@
 //   1. half kick   v += F/m dt/2, omega += T/I dt/2        (forces of the previous step)
 //   2. drift       x += v dt, orientation rotated by omega dt
 //   3. walls       pose at t + dt (prescribed motion; servo offset from its current velocity)
-//   4. neighbours  rebuild the candidate lists when anything moved more than half the skin
+//   4. neighbours  rebuild the candidate lists when two particles together moved more than the skin
 //   5. forces      each contact's law in parallel, then a per-particle sum in a fixed order; gravity; damping
 //   6. half kick   with the new forces
 //   7. servos      new servo velocities from the wall loads
@@ -122,7 +122,8 @@ class World {
   void set_pair_constants(std::size_t k);
   /// Automatic skin: weighs what the candidates out of touch cost per step against what rebuilding costs per step.
   void adapt_skin();
-  /// Whether the lists must be rebuilt, given the largest squared particle displacement since the last rebuild.
+  /// Whether the lists must be rebuilt, given the largest squared particle displacement since the last rebuild (the
+  /// second largest is found here when the largest is over half the skin).
   bool needs_rebuild(double d2max) const;
   /// Contact forces and per-particle sums; with `kick` the sums also apply the second half kick of the step.
   void compute_forces(bool kick);
