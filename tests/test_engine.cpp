@@ -730,3 +730,83 @@ TEST(Contacts, HertzWallBlocksAreBitIdenticalToTheScalarLoop) {
     EXPECT_GT(cleared, 100u);
   }
 }
+
+TEST(Contacts, HertzWallBlocksOfSeveralLawsAreEachLawsOwn) {
+  // HertzMindlinLaw::wall_batch_mixed over a range whose contacts alternate between two Hertz-Mindlin laws (stones
+  // and mastic on the same steel, as in the gyratory mould), each contact's constants taken from its own law:
+  // bit for bit what each law's own wall_batch() gives that contact alone, in every result and spring. Spheres of
+  // two materials in a tilted cylinder on a tilted floor, all overlapping a little or in reach, with springs set;
+  // ranges off the kernel's blocks of 64.
+  World w;
+  add_material(w, "stone", 2650, 5e7, 0.25);
+  add_material(w, "mastic", 2150, 2e7, 0.35);
+  add_material(w, "steel", 7800, 2e11, 0.3);
+  const HertzMindlinLaw stone(w.materials[0], w.materials[2], 0.5, 0.4), mastic(w.materials[1], w.materials[2], 0.3, 0.6);
+  Wall floor = plane(Vec3::Zero(), Vec3(0.03, -0.02, 1.0).normalized());
+  Wall mould;
+  mould.shape = WallShape::Cylinder;
+  mould.radius = 0.0192;  // the cloud reaches 0.0195: the outer spheres press on the rim
+  mould.height = 0.06;
+  mould.axis0 = mould.axis = Vec3(-0.01, 0.015, 1.0).normalized();
+  mould.velocity = Vec3(0.01, -0.02, 0.005);
+  mould.omega = Vec3(0.3, 0.1, 2.0);
+  const std::vector<Wall> walls{floor, mould};
+  Rng rng(5);
+  FillRegion box;
+  box.kind = FillRegion::Kind::Cylinder;
+  box.radius = 0.0195;
+  box.height = 0.01;
+  const Cloud cloud = uniform_cloud(box, 600, 0.001, 0.0016, rng);
+  Particles& P = w.particles;
+  for (std::size_t k = 0; k < cloud.x.size(); ++k)
+    P.add_sphere(cloud.x[k] - Vec3(0, 0, 0.0004), cloud.r[k], 2500, static_cast<int>(k % 3 == 0),
+                 Vec3(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), -0.2),
+                 Vec3(rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-50, 50)));
+  std::vector<std::uint32_t> ci, cw;
+  std::vector<std::int16_t> law;
+  for (std::size_t p = 0; p < P.size(); ++p)
+    for (std::uint32_t k = 0; k < 2; ++k) {
+      ci.push_back(static_cast<std::uint32_t>(p)), cw.push_back(k);
+      law.push_back(static_cast<std::int16_t>(P.material[p]));
+    }
+  const HertzMindlinLaw* laws[2] = {&stone, &mastic};
+  const std::size_t n = ci.size();
+  std::vector<double> hist(3 * n);
+  for (std::size_t k = 0; k < n; ++k)
+    if (k % 4 != 0)
+      for (int s = 0; s < 3; ++s) hist[3 * k + s] = rng.uniform(-2e-5, 2e-5);
+  struct Out {
+    std::vector<double> h, fn, sn, cn, en;
+    std::vector<Vec3> f, ti, tj;
+    std::vector<std::uint8_t> act;
+  };
+  auto run = [&](bool mixed) {
+    Out o{hist, std::vector<double>(n, 7.0), std::vector<double>(n, 7.0), std::vector<double>(n, 7.0),
+          std::vector<double>(n, 7.0), std::vector<Vec3>(n, Vec3::Constant(7.0)),
+          std::vector<Vec3>(n, Vec3::Constant(7.0)), std::vector<Vec3>(n, Vec3::Constant(7.0)),
+          std::vector<std::uint8_t>(n, 1)};
+    const WallBatch b{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), ci.data(),
+                      cw.data(), walls.data(), o.h.data(), 3, o.f.data(), o.ti.data(), o.tj.data(),
+                      o.fn.data(), o.sn.data(), o.cn.data(), o.en.data(), o.act.data(), 1e-6};
+    if (mixed) {
+      for (auto [lo, hi] : {std::pair<std::size_t, std::size_t>{0, 7}, {7, n - 70}, {n - 70, n}})
+        HertzMindlinLaw::wall_batch_mixed(b, lo, hi, law.data(), laws);
+    } else {
+      for (std::size_t k = 0; k < n; ++k) laws[law[k]]->wall_batch(b, k, k + 1);
+    }
+    return o;
+  };
+  const Out a = run(true), b = run(false);
+  expect_same_pair_results(a, b);
+  EXPECT_TRUE(same_bits(a.sn, b.sn));
+  EXPECT_TRUE(same_bits(a.cn, b.cn));
+  // not an empty comparison: both laws in touch with both walls, and the laws alternating along the list
+  std::size_t touching[2][2] = {{0, 0}, {0, 0}}, switches = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    switches += k > 0 && law[k] != law[k - 1];
+    if (a.act[k] == 1) ++touching[law[k]][cw[k]];
+  }
+  EXPECT_GT(switches, n / 4);
+  for (int l = 0; l < 2; ++l)
+    for (int k = 0; k < 2; ++k) EXPECT_GT(touching[l][k], 10u) << "law " << l << ", wall " << k;
+}

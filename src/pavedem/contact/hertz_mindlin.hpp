@@ -60,6 +60,11 @@ class HertzMindlinLaw final : public ContactLawImpl<HertzMindlinLaw> {
   /// Wall contacts in blocks, the force loop written for the vectoriser (contact/hertz_wall.cpp): the same bits as
   /// the generic wall loop over evaluate() (ContactLawImpl::wall_batch, its twin in the tests).
   void wall_batch(const WallBatch& b, std::size_t begin, std::size_t end) const override;
+  /// The same for wall contacts whose laws differ along the range (contact c's law is laws[law[c]], each a
+  /// HertzMindlinLaw): each contact's constants are taken per contact, so the results are those of its own law's
+  /// wall_batch(), bit for bit, where runs of one law would be a contact or two long.
+  static void wall_batch_mixed(const WallBatch& b, std::size_t begin, std::size_t end, const std::int16_t* law,
+                               const HertzMindlinLaw* const* laws);
   double damping_coefficient() const { return damp_; }
   double shear_ratio() const { return shear_ratio_; }
   /// The generic loop over evaluate(), kept as the twin the vector kernel is tested against.
@@ -93,6 +98,8 @@ class HertzMindlinLaw final : public ContactLawImpl<HertzMindlinLaw> {
   }
 
  private:
+  template <class LawOf>
+  static void wall_blocks(const WallBatch& b, std::size_t begin, std::size_t end, LawOf law_of);
   Params p_;
   double damp_;         ///< c_H of the damping force c_H sqrt(S m*) v (normal and tangential), >= 0
   double shear_ratio_;  ///< sqrt(S_t / S_n) = sqrt(4 G* / E*)

@@ -17,8 +17,10 @@ namespace {
 
 constexpr std::size_t kWallBlock = 64;
 
+/// A block's law constants, per contact (the laws of a block may differ: stones and mastic on the same steel).
 struct WallConstants {
-  double E, G, damp, shear_ratio, mu, dt;
+  alignas(64) double E[kWallBlock], G[kWallBlock], damp[kWallBlock], shear_ratio[kWallBlock], mu[kWallBlock];
+  double dt;
 };
 
 /// The law's force for the m contacts of a block, from their geometry (touching: overlap > 0), into its arrays.
@@ -40,16 +42,16 @@ PAVEDEM_CLONES void hertz_wall_forces(std::size_t m, const WallConstants& k, con
     const double vx = bvx[q], vy = bvy[q], vz = bvz[q];
     // evaluate(): a contact in reach but not touching gets zeros and a cleared history.
     const double a = std::sqrt(touching ? bre[q] * ov : 0.0);
-    const double sn = 2.0 * k.E * a;
-    const double st = 8.0 * k.G * a;
+    const double sn = 2.0 * k.E[q] * a;
+    const double st = 8.0 * k.G[q] * a;
     const double vn = (nx * vx + ny * vy) + nz * vz;
-    const double fe = (4.0 / 3.0) * k.E * a * ov;
+    const double fe = (4.0 / 3.0) * k.E[q] * a * ov;
     const double root_snm = std::sqrt(sn * bme[q]);
-    const double cn = k.damp * root_snm;
+    const double cn = k.damp[q] * root_snm;
     double fn = fe + cn * vn;
     fn = fn < 0.0 ? 0.0 : fn;
-    const double ct = cn * k.shear_ratio;
-    const double cap = k.mu * fn;
+    const double ct = cn * k.shear_ratio[q];
+    const double cap = k.mu[q] * fn;
     // tangential_force()
     double hx = hx_[q], hy = hy_[q], hz = hz_[q];
     const double tvx = vx - nx * vn, tvy = vy - ny * vn, tvz = vz - nz * vn;
@@ -90,8 +92,18 @@ PAVEDEM_CLONES void hertz_wall_forces(std::size_t m, const WallConstants& k, con
 }  // namespace
 
 void HertzMindlinLaw::wall_batch(const WallBatch& b, std::size_t begin, std::size_t end) const {
-  const WallConstants k{p_.youngs_eff, p_.shear_eff, damp_, shear_ratio_, p_.friction, b.dt};
-  const double reach = this->reach();
+  wall_blocks(b, begin, end, [this](std::size_t) -> const HertzMindlinLaw& { return *this; });
+}
+
+void HertzMindlinLaw::wall_batch_mixed(const WallBatch& b, std::size_t begin, std::size_t end,
+                                       const std::int16_t* law, const HertzMindlinLaw* const* laws) {
+  wall_blocks(b, begin, end, [law, laws](std::size_t c) -> const HertzMindlinLaw& { return *laws[law[c]]; });
+}
+
+template <class LawOf>
+void HertzMindlinLaw::wall_blocks(const WallBatch& b, std::size_t begin, std::size_t end, LawOf law_of) {
+  WallConstants k;
+  k.dt = b.dt;
   alignas(64) double bov[kWallBlock], bnx[kWallBlock], bny[kWallBlock], bnz[kWallBlock], bvx[kWallBlock],
       bvy[kWallBlock], bvz[kWallBlock], bre[kWallBlock], bme[kWallBlock], bli[kWallBlock];
   alignas(64) double hx[kWallBlock], hy[kWallBlock], hz[kWallBlock], bfx[kWallBlock], bfy[kWallBlock],
@@ -106,10 +118,13 @@ void HertzMindlinLaw::wall_batch(const WallBatch& b, std::size_t begin, std::siz
       const std::size_t c = c0 + q;
       const std::uint32_t i = b.i[c];
       const Wall& w = b.walls[b.wall[c]];
+      const HertzMindlinLaw& law = law_of(c);
+      k.E[q] = law.p_.youngs_eff, k.G[q] = law.p_.shear_eff, k.damp[q] = law.damp_;
+      k.shear_ratio[q] = law.shear_ratio_, k.mu[q] = law.p_.friction;
       const double ri = b.radius[i];
       double ov;
       Vec3 n;
-      in_reach[q] = w.probe(b.x[i], ri, reach, ov, n);
+      in_reach[q] = w.probe(b.x[i], ri, law.reach(), ov, n);
       if (!in_reach[q]) {
         bov[q] = 0.0, bnx[q] = bny[q] = bnz[q] = bvx[q] = bvy[q] = bvz[q] = 0.0, bre[q] = bme[q] = 1.0;
         hx[q] = hy[q] = hz[q] = 0.0, bli[q] = 0.0;

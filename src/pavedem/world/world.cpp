@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pavedem/contact/hertz_mindlin.hpp"
 #include "pavedem/core/simd.hpp"
 #include "pavedem/core/thread_slots.hpp"
 
@@ -106,6 +107,8 @@ void World::prepare_laws() {
     only_family_ = f;
   }
   // Whole-range passes are for a family among other laws: with every law in it, its runs are the whole range.
+  hertz_wall_.assign(laws.size(), nullptr);
+  for (std::size_t k = 0; k < laws.size(); ++k) hertz_wall_[k] = dynamic_cast<const HertzMindlinLaw*>(laws[k].get());
   every_family_ = nullptr;
   if (std::find(law_family_.begin(), law_family_.end(), nullptr) == law_family_.end()) {
     every_family_ = only_family_;
@@ -451,6 +454,15 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
                     pw_.history.data(),  pw_.stride,           pw_.force.data(),      pw_.torque_i.data(),
                     pw_.torque_j.data(), pw_.normal_force.data(), pw_.stiffness.data(), pw_.damping.data(),
                     pw_.energy.data(),   pw_.active.data(),    dt_};
+  // Stones and mastic against the same steel: their laws alternate along the list, a contact or two each. When all
+  // are Hertz-Mindlin (tested without a branch per contact), the range goes to one call that takes each contact's
+  // constants from its own law, so the blocks are full.
+  bool all_hertz = k1 > k0;
+  for (std::size_t k = k0; k < k1; ++k) all_hertz &= hertz_wall_[pw_.law[k]] != nullptr;
+  if (all_hertz) {
+    HertzMindlinLaw::wall_batch_mixed(b, k0, k1, pw_.law.data(), hertz_wall_.data());
+    return;
+  }
   for (std::size_t k = k0; k < k1;) {
     const std::int16_t l = pw_.law[k];
     std::size_t e = k + 1;

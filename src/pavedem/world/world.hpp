@@ -23,6 +23,8 @@
 
 namespace pavedem {
 
+class HertzMindlinLaw;
+
 struct WorldSettings {
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  ///< m/s^2
   double local_damping = 0.0;    ///< PFC/YADE local non-viscous damping coefficient, [0, 1)
@@ -168,6 +170,9 @@ class World {
   // The batch family that holds every law of the scene, else null: pair_range() then hands it any range whole, with
   // no scan of the laws along it.
   const PairFamily* every_family_ = nullptr;
+  // Per law: the law as a HertzMindlinLaw, or null (another law): a wall range whose laws are all Hertz-Mindlin goes
+  // to HertzMindlinLaw::wall_batch_mixed whole (wall_range()).
+  std::vector<const HertzMindlinLaw*> hertz_wall_;
   NeighborSearch search_;
   std::vector<PairKey> keys_;
   ContactSet pp_{false}, pw_;  // particle pairs feed no servo: no stiffness or damping kept
