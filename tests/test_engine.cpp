@@ -193,8 +193,8 @@ TEST(Neighbor, OneFastParticleGoesTheWholeSkinBetweenRebuilds) {
 }
 
 TEST(Neighbor, SmallParticlesDoNotScanTheWholeCellOfALargeOne) {
-  // With a 10:1 size ratio the cell is sized by the mean diameter, not the largest: a small particle's box spans one
-  // or two cells, so candidate tests stay proportional to the number of neighbours.
+  // With a 10:1 size ratio the cell is sized by the mean diameter (two of them), not the largest: a small
+  // particle's box spans one or two cells, so candidate tests stay proportional to the number of neighbours.
   std::vector<Vec3> x;
   std::vector<double> r;
   polydisperse_cloud(x, r, 3000, 5);

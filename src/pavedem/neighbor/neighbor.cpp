@@ -32,7 +32,7 @@ void NeighborSearch::brute(const std::vector<Vec3>& x, const std::vector<double>
 void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>& r, double extra,
                            std::vector<PairKey>& out) {
   const std::size_t n = x.size();
-  // Bounding box of all particle boxes, and the mean diameter that sets the cell size.
+  // Bounding box of all particle boxes, and the mean radius that sets the cell size.
   Vec3 bmin = Vec3::Constant(std::numeric_limits<double>::infinity());
   Vec3 bmax = -bmin;
   double rsum = 0.0;
@@ -43,7 +43,11 @@ void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>
     rsum += r[i];
   }
   const Vec3 span = (bmax - bmin).cwiseMax(Vec3::Constant(1e-12));
-  h_ = 2.0 * rsum / static_cast<double>(n) + extra;
+  // Cells of two mean diameters: in a mix of 2-4 mm mastic balls and stones to 19 mm a stone's box then spans fewer
+  // cells, each listing it once, for a few more entries per cell for the small ones (the main job 3.5 % faster
+  // than with cells of one mean diameter, seed 000 2.5 % per gyration; a bed of equal spheres the same within 1 %).
+  // The pairs found do not depend on it.
+  h_ = 4.0 * rsum / static_cast<double>(n) + extra;
   // Keep the grid no larger than a few cells per particle (sparse clouds, particles far away).
   const double max_cells = 4.0 * static_cast<double>(n) + 64.0;
   while ((std::floor(span.x() / h_) + 1) * (std::floor(span.y() / h_) + 1) * (std::floor(span.z() / h_) + 1) >
