@@ -630,6 +630,26 @@ TEST(Integrate, FastSpinnerTurnsByOmegaTimesTime) {
   EXPECT_LT(w.particles.q[0].angularDistance(expect), 1e-10);
 }
 
+namespace {
+/// What a wall batch writes, for comparing two ways of computing the same contacts: springs given, every result
+/// set to 7 beforehand so that a contact left unwritten shows.
+struct WallOut {
+  std::vector<double> h, fn, sn, cn, en;
+  std::vector<Vec3> f, ti, tj;
+  std::vector<std::uint8_t> act;
+  WallOut(std::vector<double> history, std::vector<std::uint8_t> states)
+      : h(std::move(history)), fn(states.size(), 7.0), sn(states.size(), 7.0), cn(states.size(), 7.0),
+        en(states.size(), 7.0), f(states.size(), Vec3::Constant(7.0)), ti(states.size(), Vec3::Constant(7.0)),
+        tj(states.size(), Vec3::Constant(7.0)), act(std::move(states)) {}
+  WallBatch batch(const Particles& P, const std::vector<std::uint32_t>& ci, const std::vector<std::uint32_t>& cw,
+                  const std::vector<Wall>& walls, int stride, double dt) {
+    return WallBatch{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), ci.data(),
+                     cw.data(),  walls.data(), h.data(),   stride,     f.data(),  ti.data(), tj.data(),
+                     fn.data(),  sn.data(),  cn.data(),  en.data(),  act.data(), dt};
+  }
+};
+}  // namespace
+
 TEST(Contacts, HertzWallBlocksAreBitIdenticalToTheScalarLoop) {
   // The blocked wall kernel of contact/hertz_wall.cpp against the generic loop over evaluate() (its twin), bit for
   // bit in every result and spring: the spheres of a bed settled in a cylindrical mould on a floor, each paired
@@ -685,23 +705,14 @@ TEST(Contacts, HertzWallBlocksAreBitIdenticalToTheScalarLoop) {
   std::vector<std::uint8_t> act(n);
   for (auto& a : act) a = static_cast<std::uint8_t>(rng.uniform() * 3.0);
   const auto& law = static_cast<const HertzMindlinLaw&>(*w.interactions.laws()[0]);
-  struct Out {
-    std::vector<double> h, fn, sn, cn, en;
-    std::vector<Vec3> f, ti, tj;
-    std::vector<std::uint8_t> act;
-  };
   for (int stride : {3, 6}) {
     std::vector<double> hist(n * stride);
     for (std::size_t k = 0; k < n; ++k)
       if (k % 3 != 0)
         for (int s = 0; s < stride; ++s) hist[k * stride + s] = rng.uniform(-2e-5, 2e-5);
     auto run = [&](bool blocked) {
-      Out o{hist, std::vector<double>(n, 7.0), std::vector<double>(n, 7.0), std::vector<double>(n, 7.0),
-            std::vector<double>(n, 7.0), std::vector<Vec3>(n, Vec3::Constant(7.0)),
-            std::vector<Vec3>(n, Vec3::Constant(7.0)), std::vector<Vec3>(n, Vec3::Constant(7.0)), act};
-      const WallBatch b{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), ci.data(),
-                        cw.data(), walls.data(), o.h.data(), stride, o.f.data(), o.ti.data(), o.tj.data(),
-                        o.fn.data(), o.sn.data(), o.cn.data(), o.en.data(), o.act.data(), w.dt()};
+      WallOut o(hist, act);
+      const WallBatch b = o.batch(P, ci, cw, walls, stride, w.dt());
       for (auto [lo, hi] : {std::pair<std::size_t, std::size_t>{0, 5}, {5, n - 70}, {n - 70, n}}) {
         if (blocked) law.wall_batch(b, lo, hi);
         else law.ContactLawImpl<HertzMindlinLaw>::wall_batch(b, lo, hi);
@@ -709,7 +720,7 @@ TEST(Contacts, HertzWallBlocksAreBitIdenticalToTheScalarLoop) {
       return o;
     };
     SCOPED_TRACE(testing::Message() << "stride " << stride);
-    const Out a = run(true), b = run(false);
+    const WallOut a = run(true), b = run(false);
     expect_same_pair_results(a, b);
     EXPECT_TRUE(same_bits(a.sn, b.sn));
     EXPECT_TRUE(same_bits(a.cn, b.cn));
@@ -775,19 +786,9 @@ TEST(Contacts, HertzWallBlocksOfSeveralLawsAreEachLawsOwn) {
   for (std::size_t k = 0; k < n; ++k)
     if (k % 4 != 0)
       for (int s = 0; s < 3; ++s) hist[3 * k + s] = rng.uniform(-2e-5, 2e-5);
-  struct Out {
-    std::vector<double> h, fn, sn, cn, en;
-    std::vector<Vec3> f, ti, tj;
-    std::vector<std::uint8_t> act;
-  };
   auto run = [&](bool mixed) {
-    Out o{hist, std::vector<double>(n, 7.0), std::vector<double>(n, 7.0), std::vector<double>(n, 7.0),
-          std::vector<double>(n, 7.0), std::vector<Vec3>(n, Vec3::Constant(7.0)),
-          std::vector<Vec3>(n, Vec3::Constant(7.0)), std::vector<Vec3>(n, Vec3::Constant(7.0)),
-          std::vector<std::uint8_t>(n, 1)};
-    const WallBatch b{P.x.data(), P.v.data(), P.omega.data(), P.radius.data(), P.mass.data(), ci.data(),
-                      cw.data(), walls.data(), o.h.data(), 3, o.f.data(), o.ti.data(), o.tj.data(),
-                      o.fn.data(), o.sn.data(), o.cn.data(), o.en.data(), o.act.data(), 1e-6};
+    WallOut o(hist, std::vector<std::uint8_t>(n, 1));
+    const WallBatch b = o.batch(P, ci, cw, walls, 3, 1e-6);
     if (mixed) {
       for (auto [lo, hi] : {std::pair<std::size_t, std::size_t>{0, 7}, {7, n - 70}, {n - 70, n}})
         HertzMindlinLaw::wall_batch_mixed(b, lo, hi, law.data(), laws);
@@ -796,7 +797,7 @@ TEST(Contacts, HertzWallBlocksOfSeveralLawsAreEachLawsOwn) {
     }
     return o;
   };
-  const Out a = run(true), b = run(false);
+  const WallOut a = run(true), b = run(false);
   expect_same_pair_results(a, b);
   EXPECT_TRUE(same_bits(a.sn, b.sn));
   EXPECT_TRUE(same_bits(a.cn, b.cn));
