@@ -473,6 +473,52 @@ TEST(Determinism, SpatialSortingDoesNotChangeThePhysics) {
   EXPECT_LT(worst, 1e-9);
 }
 
+TEST(Neighbor, SlabOrderKeepsPartnersAndTheThreadBoundaryNearInMemory) {
+  // A jittered lattice of touching spheres, 40 x 12 x 12, longest along x: after the renumbering of the first
+  // rebuild, in slabs one mean diameter thick across x (about 144 spheres each: a lattice column can fall either
+  // side of a slab's edge), every pair of the lists lies within about two slabs in memory (three allowed), and so
+  // does every pair that a cut of the particles into two thread ranges separates
+  // (World::spatial_sort: the lines crossing between cores are few and packed). The 3D Morton order, the control,
+  // sends some pairs half the bed apart.
+  auto lattice = [](SpatialOrder order) {
+    World w;
+    w.settings.spatial_order = order;
+    w.settings.gravity = Vec3::Zero();
+    add_material(w, "m", 2500, 5e7, 0.25);
+    hertz_everywhere(w, 0.5, 0.5);
+    Rng rng(3);
+    const double r = 0.001;
+    for (int z = 0; z < 12; ++z)
+      for (int y = 0; y < 12; ++y)
+        for (int x = 0; x < 40; ++x) {
+          const Vec3 jitter(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+          w.particles.add_sphere(2.0 * r * Vec3(x, y, z) + 2e-5 * jitter, r, 2500, 0);
+        }
+    w.initialize(0.2 * w.critical_time_step());
+    return w;
+  };
+  const std::size_t per_slab = 144, n = 40 * per_slab;
+  const World slabs = lattice(SpatialOrder::Slabs);
+  ASSERT_EQ(slabs.sorts(), 1u);
+  const ContactSet& c = slabs.particle_contacts();
+  ASSERT_GT(c.size(), 2 * n);  // about three pairs per sphere
+  const std::size_t cut = n / 2 + 37;
+  std::size_t reach = 0, across = 0, reach_across = 0;
+  for (std::size_t k = 0; k < c.size(); ++k) {
+    reach = std::max<std::size_t>(reach, c.j[k] - c.i[k]);
+    if (c.i[k] < cut && c.j[k] >= cut)
+      ++across, reach_across = std::max<std::size_t>(reach_across, std::max(cut - c.i[k], c.j[k] + 1 - cut));
+  }
+  EXPECT_LE(reach, 3 * per_slab);
+  EXPECT_GT(across, per_slab / 2);  // the cut runs through the bed
+  EXPECT_LE(reach_across, 3 * per_slab);
+  const World morton = lattice(SpatialOrder::Morton);
+  const ContactSet& m = morton.particle_contacts();
+  std::size_t reach_morton = 0;
+  for (std::size_t k = 0; k < m.size(); ++k) reach_morton = std::max<std::size_t>(reach_morton, m.j[k] - m.i[k]);
+  EXPECT_GT(reach_morton, n / 4);
+}
+
 TEST(Contacts, HandKernelIsBitIdenticalToTheVectorisedOne) {
   // The AVX-512 kernel (contact/hertz_avx512.cpp) against the vectoriser's loop of hertz_kernel.cpp on the contacts
   // of a settling bed, bit for bit: one law and a mixture of two (rows per contact), with and without stiffness and

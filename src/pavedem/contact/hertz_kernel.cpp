@@ -265,7 +265,7 @@ template <long kStride, bool kLoads, int kRoll, bool kSkip>
   const double* W = b.omega->data();
   for (std::size_t c0 = begin; c0 < end; c0 += kBlock) {
     const std::size_t m = std::min(kBlock, end - c0);
-    // The next block's partners: their data is near in memory (Morton order) but not always in L2 on large beds.
+    // The next block's partners: their data is near in memory (spatial_sort) but not always in L2 on large beds.
     for (std::size_t c = c0 + kBlock, ce = std::min(end, c0 + 2 * kBlock); c < ce; ++c) {
       const std::size_t j = J[c];
       __builtin_prefetch(X + 3 * j);

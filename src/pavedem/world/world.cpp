@@ -147,6 +147,17 @@ void World::initialize(double dt) {
 }
 
 namespace {
+/// Interleaves the low 22 bits of v with one zero bit between each.
+std::uint64_t spread2(std::uint64_t v) {
+  v &= 0x3fffff;
+  v = (v | v << 16) & 0x0000ffff0000ffffull;
+  v = (v | v << 8) & 0x00ff00ff00ff00ffull;
+  v = (v | v << 4) & 0x0f0f0f0f0f0f0f0full;
+  v = (v | v << 2) & 0x3333333333333333ull;
+  v = (v | v << 1) & 0x5555555555555555ull;
+  return v;
+}
+
 /// Interleaves the low 21 bits of v with two zero bits between each.
 std::uint64_t spread3(std::uint64_t v) {
   v &= 0x1fffff;
@@ -169,16 +180,37 @@ void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
 void World::spatial_sort() {
   Particles& P = particles;
   const std::size_t n = P.size();
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   double rs = 0.0;
-  for (std::size_t p = 0; p < n; ++p) lo = lo.cwiseMin(P.x[p]), rs += P.radius[p];
-  const double h = 2.0 * rs / static_cast<double>(n);  // one mean diameter per Morton cell
+  for (std::size_t p = 0; p < n; ++p) lo = lo.cwiseMin(P.x[p]), hi = hi.cwiseMax(P.x[p]), rs += P.radius[p];
+  const double h = 2.0 * rs / static_cast<double>(n);  // cells of one mean diameter
   std::vector<std::pair<std::uint64_t, std::uint32_t>> code(n);
-  for (std::size_t p = 0; p < n; ++p) {
-    const Vec3 c = (P.x[p] - lo) / h;
-    code[p] = {spread3(static_cast<std::uint64_t>(c.x())) | spread3(static_cast<std::uint64_t>(c.y())) << 1 |
-                   spread3(static_cast<std::uint64_t>(c.z())) << 2,
-               static_cast<std::uint32_t>(p)};
+  if (settings.spatial_order == SpatialOrder::Slabs) {
+    // Slabs of one cell across the longest side a, one after the other; in each, a Morton curve over the other two
+    // axes. The threads' ranges (thread_split) are then cut across the longest side, so the particles on a
+    // boundary between two threads lie in the few slabs either side of it, together in memory: the cache lines
+    // that cross between the two cores each step are few and packed, where along a 3D Morton curve those ~5 % of
+    // the bed lay in hundreds of runs spread over both ranges (and the hardware prefetchers of the core that read
+    // them pulled in many more). And a particle's partners lie within a slab or two of it in memory, where a 3D
+    // Morton curve sends some of them far away at its large jumps: on a bed that leaves the L3 those were misses.
+    // Measured 2026-12-21 (docs/benchmarks.md, "Where the time goes", item 18).
+    int a = 0;
+    (hi - lo).maxCoeff(&a);
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    for (std::size_t p = 0; p < n; ++p) {
+      const Vec3 u = (P.x[p] - lo) / h;
+      const std::uint64_t slab = std::min<std::uint64_t>(static_cast<std::uint64_t>(u[a]), 0xfffff);
+      const std::uint64_t face =
+          spread2(static_cast<std::uint64_t>(u[b])) | spread2(static_cast<std::uint64_t>(u[c])) << 1;
+      code[p] = {slab << 44 | face, static_cast<std::uint32_t>(p)};
+    }
+  } else {
+    for (std::size_t p = 0; p < n; ++p) {
+      const Vec3 u = (P.x[p] - lo) / h;
+      code[p] = {spread3(static_cast<std::uint64_t>(u.x())) | spread3(static_cast<std::uint64_t>(u.y())) << 1 |
+                     spread3(static_cast<std::uint64_t>(u.z())) << 2,
+                 static_cast<std::uint32_t>(p)};
+    }
   }
   std::sort(code.begin(), code.end());  // ties broken by the old index: deterministic
   std::vector<std::uint32_t> order(n), new_index(n);
@@ -646,13 +678,13 @@ void World::compute_forces(bool kick) {
   // (i, p) with i <= p and (p, j), so once the chunk holding p is done, all of them are. Only a particle with a
   // contact (i, p) whose i lies in an earlier thread's range (kept per particle in first_i_) must wait for that
   // thread: it is summed after the one barrier by its own thread. When all those i lie in the thread just before
-  // (the usual case: the ranges follow the Morton order), that thread sums those leading contacts before the
-  // barrier, and the particle's own thread goes on from there (leading_), so each thread reads its own contacts
-  // and writes its own particles, where sharing the waiting particles out pulled contacts and particle state from
-  // one core's cache to the other's and back at the next drift. Each
-  // contact and each sum does the same arithmetic in the same order as in any other split, so the result depends
-  // neither on the thread count nor on the split (balance_threads() moves it by timings). The sum also kicks the
-  // particle, which is safe: later chunks, and other threads before the barrier, read only particles not yet summed.
+  // (the usual case: the ranges follow the space order of spatial_sort), that thread sums those leading contacts
+  // before the barrier, and the particle's own thread goes on from there (leading_), so each thread reads its own
+  // contacts and writes its own particles, where sharing the waiting particles out pulled contacts and particle
+  // state from one core's cache to the other's and back at the next drift. Each contact and each sum does the same
+  // arithmetic in the same order as in any other split, so the result depends neither on the thread count nor on
+  // the split (balance_threads() moves it by timings). The sum also kicks the particle, which is safe: later
+  // chunks, and other threads before the barrier, read only particles not yet summed.
   constexpr std::size_t kChunk = 1024;
   balance_threads();
   if (deferred_.size() < static_cast<std::size_t>(omp_get_max_threads())) {

@@ -25,6 +25,8 @@ namespace pavedem {
 
 class HertzMindlinLaw;
 
+enum class SpatialOrder { Slabs, Morton };
+
 struct WorldSettings {
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  ///< m/s^2
   double local_damping = 0.0;    ///< PFC/YADE local non-viscous damping coefficient, [0, 1)
@@ -33,10 +35,14 @@ struct WorldSettings {
   /// every rebuild (World::adapt_skin) between 0.01 and 0.5 mean diameters.
   double skin = 0.0;
   NeighborMethod neighbor = NeighborMethod::Cells;
-  /// Renumber particles along a Morton (Z-order) curve every this many neighbour-list rebuilds, so that particles
+  /// Renumber particles in space order (`spatial_order`) every this many neighbour-list rebuilds, so that particles
   /// close in space are close in memory; 0 = never. Only for more than `sort_min_particles` particles.
   int sort_every = 20;
   std::size_t sort_min_particles = 2048;
+  /// The order of that renumbering (World::spatial_sort). Slabs: slabs one mean diameter thick across the longest
+  /// side of the particles' bounding box, one after the other, each along a two-dimensional Morton curve. Morton:
+  /// one three-dimensional Morton (Z-order) curve over cells of one mean diameter (the order until 2026-12-21).
+  SpatialOrder spatial_order = SpatialOrder::Slabs;
   /// Density scaling (mass scaling) for quasi-static runs, >= 1: every particle's inertia (mass and moments of
   /// inertia) is this many times its material's; its weight is not. Forces are unchanged and accelerations fall by
   /// this factor, so the motion is sqrt(density_scaling) times slower in simulated time and the critical time step
