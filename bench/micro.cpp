@@ -100,9 +100,11 @@ std::uint64_t spread3(std::uint64_t v) {  // the low 21 bits of v, two zero bits
   return v;
 }
 
-/// The cloud renumbered along a Morton curve of cells of one mean diameter, as World renumbers its particles every
-/// 20 neighbour-list rebuilds: random_fill returns spheres largest first, in random places, which is a worst case
-/// for memory access that the engine never runs (the *_Unsorted benchmarks keep that order, to show the difference).
+/// The cloud renumbered along a Morton curve of cells of one mean diameter, as World renumbered its particles every
+/// 20 neighbour-list rebuilds until 2026-12-21 (`SpatialOrder::Morton`; it now numbers them in slabs, which gives a
+/// kernel on a cloud this size the same locality): random_fill returns spheres largest first, in random places,
+/// which is a worst case for memory access that the engine never runs (the *_Unsorted benchmarks keep that order,
+/// to show the difference).
 const Cloud& sorted_cloud(bool poly, std::size_t n) {
   static std::map<std::pair<bool, std::size_t>, Cloud> cache;
   auto it = cache.find({poly, n});
