@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace pavedem {
 
@@ -24,5 +25,11 @@ inline std::uint32_t thread_slots(std::uint32_t* counts, std::size_t nt, std::si
   start[m] = run;
   return run;
 }
+
+/// One thread's list in an array of per-thread lists, on a cache line of its own. Plain std::vector objects side by
+/// side share a line, and every push_back writes the object: threads filling their own lists in place then sent
+/// that line from core to core at every entry (the cell search ran at 1.4 x on two far-apart cores, 2.0 x without).
+template <class T>
+struct alignas(64) ThreadList : std::vector<T> {};
 
 }  // namespace pavedem

@@ -103,12 +103,8 @@ void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>
           for (std::int32_t cx = lo_[3 * i]; cx <= hi_[3 * i]; ++cx)
             cell_items_[count[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx]++] = static_cast<std::uint32_t>(i);
 #pragma omp barrier
-    // The thread's own vector object, on its own stack, for the pairs it finds: the vector objects of thread_out_
-    // share a cache line, and each push_back writes the object, so the line went from core to core at every pair
-    // found (the pair search ran at 1.4 x on two threads with the cores far apart, 2.0 x with this).
-    std::vector<PairKey> local;
-    local.swap(thread_out_[t]);
-#pragma omp for schedule(static) nowait
+    std::vector<PairKey>& local = thread_out_[t];  // a cache line of its own (ThreadList)
+#pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t first = local.size();
       const std::int32_t* li = &lo_[3 * i];
@@ -131,7 +127,6 @@ void NeighborSearch::cells(const std::vector<Vec3>& x, const std::vector<double>
           }
       std::sort(local.begin() + first, local.end());
     }
-    thread_out_[t].swap(local);
   }
   std::size_t total = 0;
   for (const auto& t : thread_out_) total += t.size();
@@ -151,14 +146,12 @@ void NeighborSearch::wall_pairs(const std::vector<Vec3>& x, const std::vector<do
   {
     const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
-    std::vector<PairKey> local;  // on the thread's own stack, as in cells()
-    local.swap(thread_out_[t]);
+    std::vector<PairKey>& local = thread_out_[t];
     double overlap;
     Vec3 normal;
     for (std::size_t i = n * t / nt; i < n * (t + 1) / nt; ++i)
       for (std::size_t w = 0; w < walls.size(); ++w)
         if (walls[w].probe(x[i], r[i], extra, overlap, normal)) local.push_back(pair_key(i, w));
-    thread_out_[t].swap(local);
   }
   for (const auto& t : thread_out_) out.insert(out.end(), t.begin(), t.end());
 }

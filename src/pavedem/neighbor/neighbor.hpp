@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "pavedem/core/thread_slots.hpp"
 #include "pavedem/core/types.hpp"
 #include "pavedem/geometry/wall.hpp"
 
@@ -40,7 +41,7 @@ class NeighborSearch {
   double h_ = 0.0;
   std::vector<std::uint32_t> cell_start_, cell_items_;
   std::vector<std::int32_t> lo_, hi_;  // per particle: low and high cell coordinates (3 each)
-  std::vector<std::vector<PairKey>> thread_out_;
+  std::vector<ThreadList<PairKey>> thread_out_;
   std::vector<std::uint32_t> thread_count_;  // per thread and cell: entries, then first slot (cells())
 };
 

@@ -700,10 +700,7 @@ void World::compute_forces(bool kick) {
     const std::size_t b = thread_split(t, nt), e = thread_split(t + 1, nt);
     const double start = omp_get_wtime();
     const std::size_t b_prev = t > 0 ? thread_split(t - 1, nt) : 0;
-    // The per-thread lists are filled through vector objects on the thread's own stack and swapped into place:
-    // the objects of deferred_ and leading_ lie side by side, and a push_back writes the object (false sharing).
-    std::vector<std::uint32_t> waiting;
-    waiting.swap(deferred_[t]);
+    std::vector<std::uint32_t>& waiting = deferred_[t];
     waiting.clear();
     for (std::size_t p0 = b; p0 < e; p0 += kChunk) {
       const std::size_t p1 = std::min(e, p0 + kChunk);
@@ -720,8 +717,7 @@ void World::compute_forces(bool kick) {
       // The next thread's particles whose partners before its range all lie in this one's: their leading sums, over
       // contacts this thread has just computed. Thread t + 1 finishes them after the barrier, so that neither thread
       // reads the other's contacts and particles piecemeal.
-      std::vector<LeadingSum> out;
-      out.swap(leading_[t + 1]);
+      std::vector<LeadingSum>& out = leading_[t + 1];
       out.clear();
       const std::uint32_t* __restrict ADJ = adj_.data();
       const std::uint32_t* __restrict PI = pp_.i.data();
@@ -736,9 +732,7 @@ void World::compute_forces(bool kick) {
         add_entries(adj_start_[p], s, f, tq);
         out.push_back(LeadingSum{static_cast<std::uint32_t>(p), s, f, tq});
       }
-      leading_[t + 1].swap(out);
     }
-    deferred_[t].swap(waiting);
     // The wall-load blocks that start in this thread's wall contacts: those that end in them now, while their
     // contacts are in the cache; one that reaches into the next thread's after the barrier.
     const std::size_t w1 = wall_start_[e];
@@ -770,7 +764,7 @@ void World::compute_forces(bool kick) {
         }
         sum_particle_from(lead[q].p, lead[q].s, lead[q].f, lead[q].t, kick);
       }
-      for (const std::uint32_t p : deferred_[t]) sum_particle(p, kick);
+      for (const std::uint32_t p : waiting) sum_particle(p, kick);
     }
     if (straddles) wall_block_sums(block);
   }

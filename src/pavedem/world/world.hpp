@@ -194,7 +194,7 @@ class World {
   struct alignas(64) ThreadClock {
     double seconds = 0.0, work = 0.0;
   };
-  std::vector<std::vector<std::uint32_t>> deferred_;  // per thread, its particles summed after the barrier
+  std::vector<ThreadList<std::uint32_t>> deferred_;  // per thread, its particles summed after the barrier
   // A particle of thread t whose partners i < p before t's range all lie in thread t - 1's range: its sum over those
   // contacts (the leading entries of its adjacency, up to entry s), done by thread t - 1 before the barrier while
   // those contacts are in its cache; thread t goes on from there after the barrier (compute_forces).
@@ -202,7 +202,7 @@ class World {
     std::uint32_t p, s;
     Vec3 f, t;
   };
-  std::vector<std::vector<LeadingSum>> leading_;  // per receiving thread
+  std::vector<ThreadList<LeadingSum>> leading_;  // per receiving thread
   // Wall loads: per block of kWallBlock wall contacts (a fixed cut of pw_, whatever the threads) and per wall, the
   // block's sums, added up in block order after the force phase (wall_block_sums).
   struct WallLoad {
