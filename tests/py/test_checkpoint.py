@@ -94,10 +94,26 @@ def assert_same(a, b):
         assert filecmp.cmp(os.path.join(a, f), os.path.join(b, f), shallow=False), f"{f} differs"
 
 
-def interrupt_after(args, seconds, sig):
+def rows_written(out):
+    path = os.path.join(out, "energy.csv")
+    return len(open(path).read().splitlines()) - 1 if os.path.exists(path) else 0
+
+
+def wait_for_progress(p, out, rows, checkpoint=False):
+    # Waits until the run has written `rows` samples of energy.csv (one every 0.005 s of 0.12 s: 25 in all), and a
+    # periodic checkpoint if asked, so that a signal lands in the middle of the run however fast the machine is.
+    t0 = time.time()
+    while rows_written(out) < rows or (checkpoint and not os.path.exists(os.path.join(out, "checkpoint.bin"))):
+        assert p.poll() is None, f"the run ended (exit {p.returncode}) before {rows} samples were written"
+        assert time.time() - t0 < 120, "no progress in 120 s"
+        time.sleep(0.005)
+
+
+def interrupt_after(args, rows, sig, checkpoint=False):
     env = dict(os.environ, OMP_NUM_THREADS="2", OMP_WAIT_POLICY="passive")
     p = subprocess.Popen([PAVEDEM, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-    time.sleep(seconds)
+    out = args[args.index("--out") + 1]
+    wait_for_progress(p, out, rows, checkpoint)
     p.send_signal(sig)
     out, err = p.communicate(timeout=600)
     return p.returncode, err
@@ -106,7 +122,7 @@ def interrupt_after(args, seconds, sig):
 def test_sigint_writes_checkpoint_exits_4_and_resume_is_bit_identical():
     ref = reference()
     out = os.path.join(TMP, "int")
-    code, err = interrupt_after(["run", scene_file(), "--out", out, "--threads", "2"], 1.5, signal.SIGINT)
+    code, err = interrupt_after(["run", scene_file(), "--out", out, "--threads", "2"], 8, signal.SIGINT)
     assert code == 4, (code, err)
     assert "checkpoint written" in err and "pavedem resume" in err, err
     assert os.path.exists(os.path.join(out, "checkpoint.bin"))
@@ -117,7 +133,7 @@ def test_sigint_writes_checkpoint_exits_4_and_resume_is_bit_identical():
 
 def test_sigterm_too():
     out = os.path.join(TMP, "term")
-    code, err = interrupt_after(["run", scene_file(), "--out", out], 1.0, signal.SIGTERM)
+    code, err = interrupt_after(["run", scene_file(), "--out", out], 5, signal.SIGTERM)
     assert code == 4, (code, err)
     assert run("resume", out).returncode == 0
     assert_same(reference(), out)
@@ -128,7 +144,7 @@ def test_a_second_signal_stops_at_once():
     env = dict(os.environ, OMP_NUM_THREADS="1")
     p = subprocess.Popen([PAVEDEM, "run", scene_file(), "--out", out], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True, env=env)
-    time.sleep(1.0)
+    wait_for_progress(p, out, 5)
     p.send_signal(signal.SIGINT)
     p.send_signal(signal.SIGINT)
     t0 = time.time()
@@ -140,7 +156,8 @@ def test_a_second_signal_stops_at_once():
 def test_killed_run_resumes_from_its_last_periodic_checkpoint_without_duplicate_rows():
     ref = reference()
     out = os.path.join(TMP, "kill")
-    code, err = interrupt_after(["run", scene_file(), "--out", out, "--checkpoint-every", "0.01"], 2.0, signal.SIGKILL)
+    code, err = interrupt_after(["run", scene_file(), "--out", out, "--checkpoint-every", "0.01"], 10, signal.SIGKILL,
+                                checkpoint=True)
     assert code == -signal.SIGKILL, (code, err)
     # Every row written before the kill is complete (files are flushed at each sample).
     with open(os.path.join(out, "energy.csv")) as f:
@@ -215,7 +232,7 @@ def test_wall_clock_checkpoint_interval_is_accepted():
 
 def make_interrupted(name):
     out = os.path.join(TMP, name)
-    code, err = interrupt_after(["run", scene_file(), "--out", out], 1.0, signal.SIGINT)
+    code, err = interrupt_after(["run", scene_file(), "--out", out], 5, signal.SIGINT)
     assert code == 4, (code, err)
     return out, os.path.join(out, "checkpoint.bin")
 
