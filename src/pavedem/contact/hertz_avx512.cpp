@@ -353,9 +353,17 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
       const __m512d on = dot(nx, ny, nz, ox, oy, oz);
       const __m512d wx = vsub(ox, vmul(nx, on)), wy = vsub(oy, vmul(ny, on)), wz = vsub(oz, vmul(nz, on));
       const __m512d cap_r = vmul(vmul(mu_r, reff), _mm512_abs_pd(fn));
-      const __m512d w = _mm512_sqrt_pd(dot(wx, wy, wz, wx, wy, wz));
-      const __mmask8 wpos = _mm512_cmp_pd_mask(w, zero, _CMP_GT_OQ);
-      const __m512d cw = _mm512_maskz_mov_pd(wpos, _mm512_div_pd(cap_r, _mm512_mask_blend_pd(wpos, one, w)));
+      // The constant model's cap_r / |w_r| only where a lane takes it (not epsd, mu_r > 0): elsewhere it is 0
+      // (mu_r = 0) or replaced by the epsd torque below, so an all-epsd or rolling-free block skips the square root
+      // and the division with the same bits.
+      __mmask8 constant = _mm512_cmp_pd_mask(mu_r, zero, _CMP_NEQ_UQ);
+      if constexpr (kRoll == 2) constant &= _mm512_cmp_pd_mask(row_value<kUniform>(T, lrow, 7), zero, _CMP_EQ_OQ);
+      __m512d cw = zero;
+      if (constant) {
+        const __m512d w = _mm512_sqrt_pd(dot(wx, wy, wz, wx, wy, wz));
+        const __mmask8 wpos = _mm512_cmp_pd_mask(w, zero, _CMP_GT_OQ);
+        cw = _mm512_maskz_mov_pd(wpos & constant, _mm512_div_pd(cap_r, _mm512_mask_blend_pd(wpos, one, w)));
+      }
       __m512d rx = _mm512_xor_pd(vmul(cw, wx), sign), ry = _mm512_xor_pd(vmul(cw, wy), sign),
               rz = _mm512_xor_pd(vmul(cw, wz), sign);  // the constant model's torque
       if constexpr (kRoll == 2) {
@@ -368,11 +376,13 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
         const __m512d len1r = dot(qx, qy, qz, qx, qy, qz);
         const __mmask8 l1 = _mm512_cmp_pd_mask(len1r, zero, _CMP_GT_OQ);
         const __mmask8 l0 = _mm512_cmp_pd_mask(len0r, zero, _CMP_GT_OQ);
-        const __m512d scr = _mm512_sqrt_pd(_mm512_div_pd(len0r, _mm512_mask_blend_pd(l1, one, len1r)));
-        // len0 > 0 ? (len1 > 0 ? q sc : q) : m
-        mx = _mm512_mask_blend_pd(l0, mx, _mm512_mask_blend_pd(l1, qx, vmul(qx, scr)));
-        my = _mm512_mask_blend_pd(l0, my, _mm512_mask_blend_pd(l1, qy, vmul(qy, scr)));
-        mz = _mm512_mask_blend_pd(l0, mz, _mm512_mask_blend_pd(l1, qz, vmul(qz, scr)));
+        if (l0) {  // no spring in any lane (a block without stone pairs, fresh contacts): m stays as it is
+          const __m512d scr = _mm512_sqrt_pd(_mm512_div_pd(len0r, _mm512_mask_blend_pd(l1, one, len1r)));
+          // len0 > 0 ? (len1 > 0 ? q sc : q) : m
+          mx = _mm512_mask_blend_pd(l0, mx, _mm512_mask_blend_pd(l1, qx, vmul(qx, scr)));
+          my = _mm512_mask_blend_pd(l0, my, _mm512_mask_blend_pd(l1, qy, vmul(qy, scr)));
+          mz = _mm512_mask_blend_pd(l0, mz, _mm512_mask_blend_pd(l1, qz, vmul(qz, scr)));
+        }
         const __m512d kr =
             vmul(vmul(vmul(vmul(vmul(_mm512_set1_pd(2.25), sn), mu_r), mu_r), reff), reff);
         const __m512d krdt = vmul(kr, dt);
@@ -381,10 +391,12 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
         mz = vsub(mz, vmul(krdt, wz));
         const __m512d m2 = dot(mx, my, mz, mx, my, mz);
         const __mmask8 full = _mm512_cmp_pd_mask(m2, vmul(cap_r, cap_r), _CMP_GT_OQ);
-        const __m512d mc = _mm512_div_pd(cap_r, _mm512_sqrt_pd(_mm512_mask_blend_pd(full, one, m2)));
-        mx = _mm512_mask_blend_pd(full, mx, vmul(mx, mc));
-        my = _mm512_mask_blend_pd(full, my, vmul(my, mc));
-        mz = _mm512_mask_blend_pd(full, mz, vmul(mz, mc));
+        if (full) {  // a spring at its cap in some lane
+          const __m512d mc = _mm512_div_pd(cap_r, _mm512_sqrt_pd(_mm512_mask_blend_pd(full, one, m2)));
+          mx = _mm512_mask_blend_pd(full, mx, vmul(mx, mc));
+          my = _mm512_mask_blend_pd(full, my, vmul(my, mc));
+          mz = _mm512_mask_blend_pd(full, mz, vmul(mz, mc));
+        }
         const __m512d ncr = _mm512_xor_pd(cr, sign);  // -C_r
         const __m512d ex = vadd(mx, _mm512_maskz_mov_pd(~full, vmul(ncr, wx))),
                       ey = vadd(my, _mm512_maskz_mov_pd(~full, vmul(ncr, wy))),
@@ -396,8 +408,13 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
         ry = _mm512_mask_blend_pd(epsd, ry, ey);
         rz = _mm512_mask_blend_pd(epsd, rz, ez);
         const __mmask8 krpos = _mm512_cmp_pd_mask(kr, zero, _CMP_GT_OQ);
-        const __m512d er = _mm512_div_pd(vmul(half, dot(mx, my, mz, mx, my, mz)), _mm512_mask_blend_pd(krpos, one, kr));
-        en = vadd(en, _mm512_maskz_mov_pd(on_epsd & krpos, er));
+        if (on_epsd & krpos) {
+          const __m512d er =
+              _mm512_div_pd(vmul(half, dot(mx, my, mz, mx, my, mz)), _mm512_mask_blend_pd(krpos, one, kr));
+          en = vadd(en, _mm512_maskz_mov_pd(on_epsd & krpos, er));
+        } else {
+          en = vadd(en, zero);  // as the loop's EN += 0
+        }
       } else {
         en = vadd(en, zero);  // as the loop's EN += 0
       }
