@@ -112,10 +112,9 @@ def wait_for_progress(p, out, rows, checkpoint=False):
 def interrupt_after(args, rows, sig, checkpoint=False):
     env = dict(os.environ, OMP_NUM_THREADS="2", OMP_WAIT_POLICY="passive")
     p = subprocess.Popen([PAVEDEM, *args], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-    out = args[args.index("--out") + 1]
-    wait_for_progress(p, out, rows, checkpoint)
+    wait_for_progress(p, args[args.index("--out") + 1], rows, checkpoint)
     p.send_signal(sig)
-    out, err = p.communicate(timeout=600)
+    _, err = p.communicate(timeout=600)
     return p.returncode, err
 
 

@@ -376,7 +376,7 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
         const __m512d len1r = dot(qx, qy, qz, qx, qy, qz);
         const __mmask8 l1 = _mm512_cmp_pd_mask(len1r, zero, _CMP_GT_OQ);
         const __mmask8 l0 = _mm512_cmp_pd_mask(len0r, zero, _CMP_GT_OQ);
-        if (l0) {  // no spring in any lane (a block without stone pairs, fresh contacts): m stays as it is
+        if (l0) {  // only where a lane has a spring (none in a block without stone pairs or of fresh contacts)
           const __m512d scr = _mm512_sqrt_pd(_mm512_div_pd(len0r, _mm512_mask_blend_pd(l1, one, len1r)));
           // len0 > 0 ? (len1 > 0 ? q sc : q) : m
           mx = _mm512_mask_blend_pd(l0, mx, _mm512_mask_blend_pd(l1, qx, vmul(qx, scr)));
