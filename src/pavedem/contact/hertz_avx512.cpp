@@ -356,8 +356,9 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
       // The constant model's cap_r / |w_r| only where a lane takes it (not epsd, mu_r > 0): elsewhere it is 0
       // (mu_r = 0) or replaced by the epsd torque below, so an all-epsd or rolling-free block skips the square root
       // and the division with the same bits.
-      __mmask8 constant = _mm512_cmp_pd_mask(mu_r, zero, _CMP_NEQ_UQ);
-      if constexpr (kRoll == 2) constant &= _mm512_cmp_pd_mask(row_value<kUniform>(T, lrow, 7), zero, _CMP_EQ_OQ);
+      __mmask8 epsd = 0;  // the lanes whose law takes the epsd model
+      if constexpr (kRoll == 2) epsd = _mm512_cmp_pd_mask(row_value<kUniform>(T, lrow, 7), zero, _CMP_NEQ_UQ);
+      const __mmask8 constant = _mm512_cmp_pd_mask(mu_r, zero, _CMP_NEQ_UQ) & ~epsd;
       __m512d cw = zero;
       if (constant) {
         const __m512d w = _mm512_sqrt_pd(dot(wx, wy, wz, wx, wy, wz));
@@ -367,7 +368,6 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
       __m512d rx = _mm512_xor_pd(vmul(cw, wx), sign), ry = _mm512_xor_pd(vmul(cw, wy), sign),
               rz = _mm512_xor_pd(vmul(cw, wz), sign);  // the constant model's torque
       if constexpr (kRoll == 2) {
-        const __mmask8 epsd = _mm512_cmp_pd_mask(row_value<kUniform>(T, lrow, 7), zero, _CMP_NEQ_UQ);
         __m512d mx, my, mz;
         load_strided(H + stride * c + 3, stride, mx, my, mz);
         const __m512d len0r = dot(mx, my, mz, mx, my, mz);
@@ -407,14 +407,12 @@ void hertz8(const PairBatch& b, std::size_t begin, std::size_t end, const std::i
         rx = _mm512_mask_blend_pd(epsd, rx, ex);
         ry = _mm512_mask_blend_pd(epsd, ry, ey);
         rz = _mm512_mask_blend_pd(epsd, rz, ez);
-        const __mmask8 krpos = _mm512_cmp_pd_mask(kr, zero, _CMP_GT_OQ);
-        if (on_epsd & krpos) {
-          const __m512d er =
-              _mm512_div_pd(vmul(half, dot(mx, my, mz, mx, my, mz)), _mm512_mask_blend_pd(krpos, one, kr));
-          en = vadd(en, _mm512_maskz_mov_pd(on_epsd & krpos, er));
-        } else {
-          en = vadd(en, zero);  // as the loop's EN += 0
-        }
+        const __mmask8 krpos = _mm512_cmp_pd_mask(kr, zero, _CMP_GT_OQ), stored = on_epsd & krpos;
+        __m512d er = zero;  // the spring's energy, 0 where no epsd spring is stored (the loop's EN += 0)
+        if (stored)
+          er = _mm512_maskz_mov_pd(
+              stored, _mm512_div_pd(vmul(half, dot(mx, my, mz, mx, my, mz)), _mm512_mask_blend_pd(krpos, one, kr)));
+        en = vadd(en, er);
       } else {
         en = vadd(en, zero);  // as the loop's EN += 0
       }
