@@ -14,7 +14,8 @@
 # is there is not redone), of one of two scenes:
 #   SCENE=default  the built-in default's two sensors (default seeds: the twelve of runs/dashpot), into
 #                  runs/burgers/<VARIANT>_s<seed>; `/usr/bin/python3 scripts/sensors_pace.py` tabulates them with the
-#                  Hertz-Mindlin variants. About 4 minutes a specimen.
+#                  Hertz-Mindlin variants. About 4 minutes a specimen. OUT=runs/burgers_planned puts them
+#                  there instead: the planned test of 2026-12-24 (seeds 301-336), which sensors_pace.py keeps apart.
 #   SCENE=depth    tests/validation/gyratory_depth.toml's four sensors (default seeds: the eight of
 #                  runs/depth_pace), into runs/depth_pace/<VARIANT>_s<seed>; `/usr/bin/python3 scripts/depth_pace.py`.
 #   SCENE=upper    the same scene with its sensors at depths 0.10 to 0.40 (scripts/depth_series.sh), into
@@ -29,7 +30,7 @@ seeds=("$@")
 source scripts/depth_series.sh
 series_sets=()
 case ${SCENE:=default} in
-  default) src=examples/default.toml out=runs/burgers
+  default) src=examples/default.toml out=${OUT:-runs/burgers}
     ((${#seeds[@]})) || seeds=(2025 1 2 3 4 5 6 7 8 11 12 13) ;;
   depth | upper | clear) src=tests/validation/gyratory_depth.toml
     if [ "$SCENE" = depth ]; then depth_series full; else depth_series "$SCENE"; fi
