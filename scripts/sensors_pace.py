@@ -8,14 +8,19 @@ first cycle's, from each run's analysis.json (written by `pavedem run`):
   D8  runs/dashpot/D8_s<seed>           speed-up 8 with an eighth of the contact damping (validate_dashpot.sh)
   B8  runs/burgers/B8_s<seed>           speed-up 8 with Burger's contacts in the mastic (validate_burgers.sh)
   V8  runs/burgers/V8_s<seed>           B8 with the mastic's viscosities / 8 (VARIANT=V8 validate_burgers.sh)
+  B8t runs/burgers_planned/B8_s<seed>   B8 again, the planned test of 2026-12-24 (seeds 301-336; OUT=... below)
 The rows are merged into docs/data/sensors_pace.csv (a row found again replaces the old one; rows whose runs are
 not here are kept), then per variant: the mean of each sensor, the lower minus the upper sensor (mean, sd, its
 standard error, a paired t), in how many specimens the upper turns less, and the chance of at least that many
-under a fair coin (one-sided sign test). Plots docs/img/sensors_pace.png. The same runs' %Gmm per gyration are
+under a fair coin (one-sided sign test). For B8t, the planned test as docs/validation.md set it down before any run:
+the one-sided Wilcoxon signed-rank test of lower minus upper > 0 over all 36 seeds, a stopped specimen (a run
+folder with its log and no analysis.json) ranked below every other; with a seed not yet run it says so and tests
+nothing. Plots docs/img/sensors_pace.png. The same runs' %Gmm per gyration are
 merged into docs/data/dashpot.csv likewise, and each variant minus S8 at N = 10 printed.
 
 The runs: `VARIANTS=U1 bash scripts/validate_density_scaling.sh SEED ...`, `bash scripts/validate_dashpot.sh
-SEED ...` and `bash scripts/validate_burgers.sh SEED ...` (or `pavedem run --set simulation.seed=SEED --set
+SEED ...` and `bash scripts/validate_burgers.sh SEED ...`, `OUT=runs/burgers_planned bash scripts/validate_burgers.sh 301 ... 336`
+(or `pavedem run --set simulation.seed=SEED --set
 gyratory.gyrations=10` for S8).
 
   /usr/bin/python3 scripts/sensors_pace.py [RUNS_DIR]      (default: runs)
@@ -36,8 +41,9 @@ GMM_CSV = os.path.join(ROOT, "docs", "data", "dashpot.csv")
 COLUMNS = ["specimen_seed", "variant", "upper_stabilised_deg", "lower_stabilised_deg", "upper_first_deg",
            "lower_first_deg", "cycles"]
 FOLDERS = {"U1": ("validate_scaling", "U1_s"), "S8": ("dashpot", "S8_s"), "D8": ("dashpot", "D8_s"),
-           "B8": ("burgers", "B8_s"), "V8": ("burgers", "V8_s")}
-ORDER = {"U1": 0, "S8": 1, "D8": 2, "B8": 3, "V8": 4}
+           "B8": ("burgers", "B8_s"), "V8": ("burgers", "V8_s"), "B8t": ("burgers_planned", "B8_s")}
+ORDER = {"U1": 0, "S8": 1, "D8": 2, "B8": 3, "V8": 4, "B8t": 5}
+PLANNED_SEEDS = [str(s) for s in range(301, 337)]
 
 
 def found_rows(runs):
@@ -87,7 +93,7 @@ def merge_gmm(runs):
     for seed, variant, folder in run_folders(runs):
         with open(os.path.join(folder, "gyrations.csv")) as f:
             rows[(seed, variant)] = {int(r["gyration"]): r["gmm_percent"] for r in csv.DictReader(f)}
-    order = {"S8": 0, "D8": 1, "U1": 2, "B8": 3, "V8": 4}
+    order = {"S8": 0, "D8": 1, "U1": 2, "B8": 3, "V8": 4, "B8t": 5}
     tmp = GMM_CSV + ".tmp"
     with open(tmp, "w") as f:
         f.write("specimen_seed,variant,gyration,gmm_percent\n")
@@ -101,6 +107,37 @@ def merge_gmm(runs):
              if 10 in rows.get((s, v), {}) and 10 in rows.get((s, "S8"), {})]
         if len(d) > 1:
             print(f"%Gmm at N = 10, {name}: {st.mean(d):+.2f} +- {st.stdev(d):.2f} over {len(d)} specimens")
+
+
+def planned_test(runs, rows):
+    """The planned test of 2026-12-24 (docs/validation.md): lower minus upper > 0 over seeds 301-336 by the one-sided
+    Wilcoxon signed-rank test, a stopped specimen ranked below every other. Returns its p, or None if incomplete."""
+    folder = os.path.join(runs, *FOLDERS["B8t"][:1])
+    d, stopped, missing = {}, [], []
+    for seed in PLANNED_SEEDS:
+        r = rows.get((seed, "B8t"))
+        if r is not None:
+            d[seed] = float(r["lower_stabilised_deg"]) - float(r["upper_stabilised_deg"])
+        elif os.path.exists(os.path.join(folder, f"B8_s{seed}.log")) and not os.path.exists(
+                os.path.join(folder, f"B8_s{seed}", "summary.json")):
+            stopped.append(seed)
+        else:
+            missing.append(seed)
+    if missing:
+        print(f"planned test: {len(missing)} of {len(PLANNED_SEEDS)} seeds not run yet ({', '.join(missing)}); "
+              "nothing tested")
+        return None
+    from scipy.stats import wilcoxon
+    values = list(d.values())
+    floor = -(max(abs(x) for x in values) + 1.0) if values else -1.0
+    values += [floor] * len(stopped)  # the most negative ranks
+    res = wilcoxon(values, alternative="greater")
+    k = sum(x > 0 for x in values)
+    print(f"planned test (B8t, seeds 301-336): {len(d)} ran, {len(stopped)} stopped"
+          f"{' (' + ', '.join(stopped) + ')' if stopped else ''}; lower - upper > 0 in {k} of {len(values)}; "
+          f"Wilcoxon signed-rank, one-sided p = {res.pvalue:.4f}: {'PASSES' if res.pvalue < 0.05 else 'FAILS'} "
+          f"(sign test p = {sign_test_p(k, len(values)):.3f}, not used)")
+    return res.pvalue
 
 
 def main():
@@ -129,6 +166,7 @@ def main():
     for v in ("U1", "B8", "V8"):
         if v in diff and "S8" in diff:
             print_paired(diff[v], diff["S8"], "(lower - upper)", (v, "S8"))
+    planned_test(runs, rows)
     plt = pyplot()
     if plt is None:
         return

@@ -9,7 +9,8 @@ import statistics as st
 
 # What each variant of the replicate runs is, for the tables' and plots' labels.
 VARIANT_LABELS = {"U1": "lab's pace (speed-up 1)", "S8": "speed-up 8", "D8": "speed-up 8, damping / 8",
-                  "B8": "speed-up 8, Burger's mastic", "V8": "B8, mastic viscosities / 8"}
+                  "B8": "speed-up 8, Burger's mastic", "V8": "B8, mastic viscosities / 8",
+                  "B8t": "B8, the planned test (seeds 301-336)"}
 
 
 def seed_key(s):
