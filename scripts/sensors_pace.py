@@ -111,7 +111,8 @@ def merge_gmm(runs):
 
 def planned_test(runs, rows):
     """The planned test of 2026-12-24 (docs/validation.md): lower minus upper > 0 over seeds 301-336 by the one-sided
-    Wilcoxon signed-rank test, a stopped specimen ranked below every other. Returns its p, or None if incomplete."""
+    Wilcoxon signed-rank test, a stopped specimen ranked below every other. Returns (its p, the stopped seeds), or
+    (None, []) while a seed is missing."""
     folder = os.path.join(runs, *FOLDERS["B8t"][:1])
     d, stopped, missing = {}, [], []
     for seed in PLANNED_SEEDS:
@@ -126,7 +127,7 @@ def planned_test(runs, rows):
     if missing:
         print(f"planned test: {len(missing)} of {len(PLANNED_SEEDS)} seeds not run yet ({', '.join(missing)}); "
               "nothing tested")
-        return None
+        return None, []
     from scipy.stats import wilcoxon
     values = list(d.values())
     floor = -(max(abs(x) for x in values) + 1.0) if values else -1.0
@@ -137,7 +138,7 @@ def planned_test(runs, rows):
           f"{' (' + ', '.join(stopped) + ')' if stopped else ''}; lower - upper > 0 in {k} of {len(values)}; "
           f"Wilcoxon signed-rank, one-sided p = {res.pvalue:.4f}: {'PASSES' if res.pvalue < 0.05 else 'FAILS'} "
           f"(sign test p = {sign_test_p(k, len(values)):.3f}, not used)")
-    return res.pvalue
+    return res.pvalue, stopped
 
 
 def main():
@@ -166,17 +167,20 @@ def main():
     for v in ("U1", "B8", "V8"):
         if v in diff and "S8" in diff:
             print_paired(diff[v], diff["S8"], "(lower - upper)", (v, "S8"))
-    planned_test(runs, rows)
+    planned_p, stopped = planned_test(runs, rows)
     plt = pyplot()
     if plt is None:
         return
-    fig, ax = plt.subplots(figsize=(8, 4.6))
+    fig, ax = plt.subplots(figsize=(8, 5.0))
     for x, v in enumerate(ORDER):
         if v not in stats:
             continue
         label = VARIANT_LABELS[v]
         d = stats[v][3]
-        ax.scatter([x] * len(d), d, alpha=0.7, label=f"{label}: {sum(y > 0 for y in d)} of {len(d)} above 0")
+        more = ""
+        if v == "B8t" and planned_p is not None:
+            more = f", {len(stopped)} stopped; Wilcoxon p = {planned_p:.3f}"
+        ax.scatter([x] * len(d), d, alpha=0.7, label=f"{label}: {sum(y > 0 for y in d)} of {len(d)} above 0{more}")
         m = st.mean(d)
         se = st.stdev(d) / math.sqrt(len(d)) if len(d) > 1 else 0.0
         ax.errorbar([x + 0.15], [m], yerr=[se], fmt="k_", capsize=4)
@@ -185,7 +189,7 @@ def main():
     ax.set_ylabel("lower minus upper sensor,\nstabilised relative rotation (deg)")
     ax.set_title("Seed 000, 3.1: the upper sensor turns less (above 0); mean +- standard error in black",
                  fontsize=9)
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
     fig.tight_layout()
     fig.savefig(PNG, dpi=120)
     print(f"plot: {os.path.relpath(PNG, ROOT)}")
