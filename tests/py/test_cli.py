@@ -338,6 +338,20 @@ def test_docs_example_scene_is_valid():
     expect("particles   400 " in res.stdout and "platen: disc" in res.stdout, res.stdout)
 
 
+def test_every_example_scene_is_valid():
+    # Issue 6: seeds 000, 001 and 004 (its five gradations) reproducible from example files; every scene under
+    # examples/ (not its sensors/ folder of lab records and calibrations) must pass `pavedem check`, specimen built.
+    folder = os.path.join(SOURCE_DIR, "examples")
+    scenes = sorted(f for f in os.listdir(folder) if f.endswith(".toml"))
+    for name in ["default.toml", "seed000_ac.toml", "seed001_ac20c.toml"] + [
+            f"seed004_{g}.toml" for g in ("upper", "mid", "lower", "sma", "superpave")]:
+        expect(name in scenes, f"examples/{name} missing: {scenes}")
+    for name in scenes:
+        res = pavedem("check", os.path.join(folder, name))
+        expect(res.returncode == 0, f"examples/{name}: rc {res.returncode}\n{res.stderr}")
+        expect("particles " in res.stdout, f"examples/{name}: no particle count\n{res.stdout}")
+
+
 # ---- pavedem run: the run folder ---------------------------------------------------------------------------------
 
 
