@@ -16,7 +16,8 @@ under a fair coin (one-sided sign test). For B8t, the planned test as docs/valid
 the one-sided Wilcoxon signed-rank test of lower minus upper > 0 over all 36 seeds, a stopped specimen (a run
 folder with its log and no analysis.json) ranked below every other; with a seed not yet run it says so and tests
 nothing. Plots docs/img/sensors_pace.png. The same runs' %Gmm per gyration are
-merged into docs/data/dashpot.csv likewise, and each variant minus S8 at N = 10 printed.
+merged into docs/data/dashpot.csv likewise, and each variant minus S8 at N = 10 printed; and, for the runs here with
+layers at gyrations 0, 1 and 8, whether the upper or the lower half compacts first (seed 004, Fig. 6).
 
 The runs: `VARIANTS=U1 bash scripts/validate_density_scaling.sh SEED ...`, `bash scripts/validate_dashpot.sh
 SEED ...` and `bash scripts/validate_burgers.sh SEED ...`, `OUT=runs/burgers_planned bash scripts/validate_burgers.sh 301 ... 336`
@@ -141,6 +142,26 @@ def planned_test(runs, rows):
     return res.pvalue, stopped
 
 
+def top_and_bottom(runs):
+    """Seed 004's Fig. 6 in the same runs (docs/validation.md, "Top and bottom"): per variant, in how many specimens
+    the upper half (outer layers excluded, plot_gyratory.half_means) gains more packing than the lower half in
+    gyration 1 and over gyrations 0-8, with the mean gains."""
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from plot_gyratory import half_means, packing_by_gyration
+    gains = {}
+    for _, variant, folder in run_folders(runs):
+        by_g = packing_by_gyration(folder)
+        if all(g in by_g for g in (0, 1, 8)):
+            (b0, t0), (b1, t1), (b8, t8) = (half_means(by_g[g]) for g in (0, 1, 8))
+            gains.setdefault(variant, []).append((b1 - b0, t1 - t0, b8 - b0, t8 - t0))
+    for v, g in gains.items():
+        n = len(g)
+        print(f"{v}, top and bottom: the upper half gains more in gyration 1 in {sum(t > b for b, t, _, _ in g)} of "
+              f"{n} (lower {st.mean(x[0] for x in g):.4f}, upper {st.mean(x[1] for x in g):.4f}), over gyrations "
+              f"0-8 in {sum(t > b for _, _, b, t in g)} of {n} (lower {st.mean(x[2] for x in g):.4f}, upper "
+              f"{st.mean(x[3] for x in g):.4f})")
+
+
 def main():
     runs = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "runs")
     new = found_rows(runs)
@@ -168,6 +189,7 @@ def main():
         if v in diff and "S8" in diff:
             print_paired(diff[v], diff["S8"], "(lower - upper)", (v, "S8"))
     planned_p, stopped = planned_test(runs, rows)
+    top_and_bottom(runs)
     plt = pyplot()
     if plt is None:
         return
