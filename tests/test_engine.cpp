@@ -857,3 +857,22 @@ TEST(Contacts, HertzWallBlocksOfSeveralLawsAreEachLawsOwn) {
   for (int l = 0; l < 2; ++l)
     for (int k = 0; k < 2; ++k) EXPECT_GT(touching[l][k], 10u) << "law " << l << ", wall " << k;
 }
+
+TEST(Stability, AnOverlapBeyondTheLimitNamesBothParticlesAndTheirContactLaw) {
+  // The stop message is what a user acts on: which particles (material and size), and which interaction to stiffen.
+  World w;
+  w.settings.gravity = Vec3::Zero();
+  add_material(w, "stone", 2650.0, 1e9, 0.25);
+  add_material(w, "mastic", 2000.0, 5e8, 0.35);
+  hertz_everywhere(w, 0.5, 0.5);
+  const double big = 5e-3, small = 1e-3, overlap = 0.6 * small;
+  w.particles.add_sphere(Vec3(0, 0, 0), big, 2650.0, 0);
+  w.particles.add_sphere(Vec3(big + small - overlap, 0, 0), small, 2000.0, 1);
+  w.initialize(1e-7);
+  EXPECT_EQ(w.stability_problem(0.7), "");  // 60 % is within a 70 % limit
+  const std::string m = w.stability_problem(0.5);
+  EXPECT_NE(m.find("particles 0 (stone, radius 5 mm) and 1 (mastic, radius 1 mm) overlap by 0.0006 m (60 % of the "
+                   "smaller radius, limit 50 %)"), std::string::npos) << m;
+  EXPECT_NE(m.find("the hertz_mindlin contact between stone and mastic is likely too soft for the load it carries"),
+            std::string::npos) << m;
+}

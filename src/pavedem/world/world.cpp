@@ -894,14 +894,28 @@ std::string World::stability_problem(double max_overlap) const {
                          "it was likely shot out through a wall: {}", P.id[p], time_, P.x[p].x(), P.x[p].y(),
                          P.x[p].z(), cause);
   }
+  // Which particle it is, for the user: its material and size.
+  const auto who = [&](std::uint32_t p) {
+    return fmt::format("{}, radius {:.4g} mm", materials[static_cast<std::size_t>(P.material[p])].name,
+                       1e3 * P.radius[p]);
+  };
   for (std::size_t k = 0; k < pp_.size(); ++k) {
     if (pp_.active[k] != 1) continue;
     const std::uint32_t i = pp_.i[k], j = pp_.j[k];
     const double d = P.radius[i] + P.radius[j] - (P.x[j] - P.x[i]).norm(), rmin = std::min(P.radius[i], P.radius[j]);
-    if (d > max_overlap * rmin)
-      return fmt::format("particles {} and {} overlap by {:.4g} m ({:.0f} % of the smaller radius, limit {:.0f} %) at "
-                         "t = {:.9g} s near [{:.6g}, {:.6g}, {:.6g}]; {}", P.id[i], P.id[j], d, 100.0 * d / rmin,
-                         100.0 * max_overlap, time_, P.x[i].x(), P.x[i].y(), P.x[i].z(), cause);
+    if (d > max_overlap * rmin) {
+      // A contact pressed this far is mostly one too soft for the load it carries (the time step is set from the
+      // stiffness, so a stable step does not prevent it): name its law and materials, then the other causes.
+      const int mi = P.material[i], mj = P.material[j];
+      const ContactLaw* law = interactions.get(mi, mj);
+      return fmt::format("particles {} ({}) and {} ({}) overlap by {:.4g} m ({:.0f} % of the smaller radius, limit "
+                         "{:.0f} %) at t = {:.9g} s near [{:.6g}, {:.6g}, {:.6g}]; the {} contact between {} and {} is "
+                         "likely too soft for the load it carries (stiffen that interaction or its materials), or {}",
+                         P.id[i], who(i), P.id[j], who(j), d, 100.0 * d / rmin, 100.0 * max_overlap, time_,
+                         P.x[i].x(), P.x[i].y(), P.x[i].z(), law ? law->name() : std::string_view("unknown"),
+                         materials[static_cast<std::size_t>(mi)].name, materials[static_cast<std::size_t>(mj)].name,
+                         cause);
+    }
   }
   for (std::size_t k = 0; k < pw_.size(); ++k) {
     if (pw_.active[k] != 1) continue;
@@ -909,9 +923,10 @@ std::string World::stability_problem(double max_overlap) const {
     double d;
     Vec3 n;
     if (walls[pw_.j[k]].probe(P.x[i], P.radius[i], 0.0, d, n) && d > max_overlap * P.radius[i])
-      return fmt::format("particle {} overlaps wall \"{}\" by {:.4g} m ({:.0f} % of its radius, limit {:.0f} %) at "
-                         "t = {:.9g} s (position [{:.6g}, {:.6g}, {:.6g}]); {}", P.id[i], walls[pw_.j[k]].name, d,
-                         100.0 * d / P.radius[i], 100.0 * max_overlap, time_, P.x[i].x(), P.x[i].y(), P.x[i].z(), cause);
+      return fmt::format("particle {} ({}) overlaps wall \"{}\" by {:.4g} m ({:.0f} % of its radius, limit {:.0f} %) "
+                         "at t = {:.9g} s (position [{:.6g}, {:.6g}, {:.6g}]); {}", P.id[i], who(i),
+                         walls[pw_.j[k]].name, d, 100.0 * d / P.radius[i], 100.0 * max_overlap, time_, P.x[i].x(),
+                         P.x[i].y(), P.x[i].z(), cause);
   }
   return {};
 }
