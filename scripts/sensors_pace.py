@@ -142,6 +142,23 @@ def planned_test(runs, rows):
     return res.pvalue, stopped
 
 
+def transition_cycles(runs):
+    """Per variant, the two sensors' transition cycle N (pavedem analyze; seed 000 Table 4: the upper needs more)."""
+    by_v = {}
+    for _, variant, folder in run_folders(runs):
+        path = os.path.join(folder, "analysis.json")
+        if os.path.exists(path):
+            with open(path) as f:
+                sensors = json.load(f).get("sensors", {})
+            if "upper" in sensors and "lower" in sensors:
+                by_v.setdefault(variant, []).append(
+                    (sensors["upper"]["transition_cycle"], sensors["lower"]["transition_cycle"]))
+    for v, tc in by_v.items():
+        print(f"{v}, transition cycle: upper {st.mean(u for u, _ in tc):.2f}, lower {st.mean(w for _, w in tc):.2f} on "
+              f"average; the upper's later in {sum(u > w for u, w in tc)} of {len(tc)}, earlier in "
+              f"{sum(u < w for u, w in tc)}; both 2 in {sum(u == w == 2 for u, w in tc)}")
+
+
 def top_and_bottom(runs):
     """Seed 004's Fig. 6 in the same runs (docs/validation.md, "Top and bottom"): per variant, in how many specimens
     the upper half (outer layers excluded, plot_gyratory.half_means) gains more packing than the lower half in
@@ -190,6 +207,7 @@ def main():
             print_paired(diff[v], diff["S8"], "(lower - upper)", (v, "S8"))
     planned_p, stopped = planned_test(runs, rows)
     top_and_bottom(runs)
+    transition_cycles(runs)
     plt = pyplot()
     if plt is None:
         return
