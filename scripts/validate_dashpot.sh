@@ -9,8 +9,9 @@
 #       speed-up 8's velocities and inertia (`pavedem resume --set`).
 # Then it compares %Gmm at N = 10 with the lab's pace (runs/validate_scaling/U1_s*, from
 # `VARIANTS=U1 bash scripts/validate_density_scaling.sh`). A run whose summary.json is there is not redone.
-# About 6 minutes a seed on 2 cores.
-#   bash scripts/validate_dashpot.sh [SEED ...]
+# About 6 minutes a seed on 2 cores. VARIANTS=S8 runs S8 alone (the Hertz-Mindlin twins of the planned test's
+# specimens, docs/validation.md).
+#   [VARIANTS="S8 D8"] bash scripts/validate_dashpot.sh [SEED ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=runs/dashpot
@@ -47,7 +48,7 @@ resume() {  # variant|seed
 source scripts/two_at_a_time.sh
 two_at_a_time base "${seeds[@]}"
 jobs=()
-for s in "${seeds[@]}"; do jobs+=("S8|$s" "D8|$s"); done
+for s in "${seeds[@]}"; do for v in ${VARIANTS:-S8 D8}; do jobs+=("$v|$s"); done; done
 two_at_a_time resume "${jobs[@]}"
 echo "D8's restitutions: $scaled"
 /usr/bin/python3 - "$out" "${seeds[@]}" <<'EOF'
