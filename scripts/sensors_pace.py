@@ -110,36 +110,67 @@ def merge_gmm(runs):
             print(f"%Gmm at N = 10, {name}: {st.mean(d):+.2f} +- {st.stdev(d):.2f} over {len(d)} specimens")
 
 
-def planned_test(runs, rows):
-    """The planned test of 2026-12-24 (docs/validation.md): lower minus upper > 0 over seeds 301-336 by the one-sided
-    Wilcoxon signed-rank test, a stopped specimen ranked below every other. Returns (its p, the stopped seeds), or
-    (None, []) while a seed is missing."""
-    folder = os.path.join(runs, *FOLDERS["B8t"][:1])
+def planned_diffs(runs, rows, variant):
+    """Over seeds 301-336: {seed: lower - upper} of `variant`'s runs, the seeds whose run stopped (a run folder's log
+    and no summary.json), and those not run yet."""
+    sub, prefix = FOLDERS[variant]
+    folder = os.path.join(runs, sub)
     d, stopped, missing = {}, [], []
     for seed in PLANNED_SEEDS:
-        r = rows.get((seed, "B8t"))
+        r = rows.get((seed, variant))
         if r is not None:
             d[seed] = float(r["lower_stabilised_deg"]) - float(r["upper_stabilised_deg"])
-        elif os.path.exists(os.path.join(folder, f"B8_s{seed}.log")) and not os.path.exists(
-                os.path.join(folder, f"B8_s{seed}", "summary.json")):
+        elif os.path.exists(os.path.join(folder, f"{prefix}{seed}.log")) and not os.path.exists(
+                os.path.join(folder, f"{prefix}{seed}", "summary.json")):
             stopped.append(seed)
         else:
             missing.append(seed)
-    if missing:
-        print(f"planned test: {len(missing)} of {len(PLANNED_SEEDS)} seeds not run yet ({', '.join(missing)}); "
-              "nothing tested")
-        return None, []
+    return d, stopped, missing
+
+
+def wilcoxon_with_stops(values, n_stopped):
+    """One-sided (greater) Wilcoxon signed-rank p of `values` plus n_stopped values ranked below every other."""
     from scipy.stats import wilcoxon
-    values = list(d.values())
     floor = -(max(abs(x) for x in values) + 1.0) if values else -1.0
-    values += [floor] * len(stopped)  # the most negative ranks
-    res = wilcoxon(values, alternative="greater")
-    k = sum(x > 0 for x in values)
-    print(f"planned test (B8t, seeds 301-336): {len(d)} ran, {len(stopped)} stopped"
-          f"{' (' + ', '.join(stopped) + ')' if stopped else ''}; lower - upper > 0 in {k} of {len(values)}; "
-          f"Wilcoxon signed-rank, one-sided p = {res.pvalue:.4f}: {'PASSES' if res.pvalue < 0.05 else 'FAILS'} "
-          f"(sign test p = {sign_test_p(k, len(values)):.3f}, not used)")
-    return res.pvalue, stopped
+    return wilcoxon(list(values) + [floor] * n_stopped, alternative="greater").pvalue
+
+
+def planned_test(runs, rows, variant="B8t"):
+    """The planned test of 2026-12-24 (docs/validation.md): lower minus upper > 0 over seeds 301-336 by the one-sided
+    Wilcoxon signed-rank test, a stopped specimen ranked below every other (B8t; for S8 the same, reported beside).
+    Returns (its p, the stopped seeds), or (None, []) while a seed is missing."""
+    d, stopped, missing = planned_diffs(runs, rows, variant)
+    if missing:
+        print(f"planned test ({variant}): {len(missing)} of {len(PLANNED_SEEDS)} seeds not run yet "
+              f"({', '.join(missing)}); nothing tested")
+        return None, []
+    p = wilcoxon_with_stops(d.values(), len(stopped))
+    n, k = len(d) + len(stopped), sum(x > 0 for x in d.values())
+    print(f"planned test ({variant}, seeds 301-336): {len(d)} ran, {len(stopped)} stopped"
+          f"{' (' + ', '.join(stopped) + ')' if stopped else ''}; lower - upper > 0 in {k} of {n}"
+          f"{f' (mean over those that ran {st.mean(d.values()):+.2f} +- {st.stdev(d.values()):.2f})' if len(d) > 1 else ''}"
+          f"; Wilcoxon signed-rank, one-sided p = {p:.4f}: {'PASSES' if p < 0.05 else 'FAILS'} "
+          f"(sign test p = {sign_test_p(k, n):.3f}, not used)")
+    return p, stopped
+
+
+def contrast_test(runs, rows):
+    """The second planned test of 2026-12-24: B8t minus S8 of (lower - upper) > 0 over seeds 301-336, one-sided
+    Wilcoxon signed-rank, a seed stopped in either variant ranked lowest."""
+    b, b_stop, b_miss = planned_diffs(runs, rows, "B8t")
+    s, s_stop, s_miss = planned_diffs(runs, rows, "S8")
+    if b_miss or s_miss:
+        print(f"contrast B8t - S8: {len(set(b_miss) | set(s_miss))} seeds not run yet in one of them; nothing tested")
+        return None
+    both = [x for x in PLANNED_SEEDS if x in b and x in s]
+    dd = [b[x] - s[x] for x in both]
+    n_stop = len(PLANNED_SEEDS) - len(both)
+    p = wilcoxon_with_stops(dd, n_stop)
+    print(f"contrast B8t - S8 of (lower - upper), seeds 301-336: {len(both)} in both, {n_stop} stopped in one; "
+          f"{st.mean(dd):+.2f} +- {st.stdev(dd):.2f} (standard error {st.stdev(dd) / math.sqrt(len(dd)):.2f}), "
+          f"positive in {sum(x > 0 for x in dd)} of {len(both)}; Wilcoxon signed-rank, one-sided p = {p:.4f}: "
+          f"{'PASSES' if p < 0.05 else 'FAILS'}")
+    return p
 
 
 def transition_cycles(runs):
@@ -206,6 +237,8 @@ def main():
         if v in diff and "S8" in diff:
             print_paired(diff[v], diff["S8"], "(lower - upper)", (v, "S8"))
     planned_p, stopped = planned_test(runs, rows)
+    planned_test(runs, rows, "S8")
+    contrast_test(runs, rows)
     top_and_bottom(runs)
     transition_cycles(runs)
     plt = pyplot()
