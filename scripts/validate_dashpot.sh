@@ -43,6 +43,8 @@ resume() {  # variant|seed
   [ -f "$d/summary.json" ] && return
   if [ "$v" = D8 ]; then for a in $scaled; do sets+=(--set "$a"); done; fi
   rm -rf "$d" && cp -r "$out/base_s$s" "$d"
+  # The base's own summary and analysis must not stand for this run: a resumed run that stops writes neither.
+  rm -f "$d/summary.json" "$d/analysis.json" "$d/report.html"
   ./build/pavedem resume "$d" --threads 1 "${sets[@]}" >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
 }
 source scripts/two_at_a_time.sh
