@@ -194,8 +194,7 @@ def top_and_bottom(runs):
     """Seed 004's Fig. 6 in the same runs (docs/validation.md, "Top and bottom"): per variant, in how many specimens
     the upper half (outer layers excluded, plot_gyratory.half_means) gains more packing than the lower half in
     gyration 1 and over gyrations 0-8, with the mean gains."""
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    from plot_gyratory import half_means, packing_by_gyration
+    from plot_gyratory import half_means, packing_by_gyration  # here: it needs matplotlib, which pyplot() may lack
     gains = {}
     for _, variant, folder in run_folders(runs):
         by_g = packing_by_gyration(folder)
