@@ -12,12 +12,13 @@ first cycle's, from each run's analysis.json (written by `pavedem run`):
 The rows are merged into docs/data/sensors_pace.csv (a row found again replaces the old one; rows whose runs are
 not here are kept), then per variant: the mean of each sensor, the lower minus the upper sensor (mean, sd, its
 standard error, a paired t), in how many specimens the upper turns less, and the chance of at least that many
-under a fair coin (one-sided sign test). For B8t, the planned test as docs/validation.md set it down before any run:
-the one-sided Wilcoxon signed-rank test of lower minus upper > 0 over all 36 seeds, a stopped specimen (a run
-folder with its log and no analysis.json) ranked below every other; with a seed not yet run it says so and tests
-nothing. Plots docs/img/sensors_pace.png. The same runs' %Gmm per gyration are
-merged into docs/data/dashpot.csv likewise, and each variant minus S8 at N = 10 printed; and, for the runs here with
-layers at gyrations 0, 1 and 8, whether the upper or the lower half compacts first (seed 004, Fig. 6).
+under a fair coin (one-sided sign test). Then the two planned tests of 2026-12-24, as docs/validation.md set them
+down before their runs, over seeds 301-336: B8t's lower minus upper > 0, and B8t minus S8 of it > 0, each by the
+one-sided Wilcoxon signed-rank test with a stopped specimen (a run folder with its log and no summary.json) ranked
+below every other (S8's own test reported beside); with a seed not yet run it says so and tests nothing. The
+transition cycles and, for the runs here with layers at gyrations 0, 1 and 8, whether the upper or the lower half
+compacts first (seed 004, Fig. 6) are printed per variant. Plots docs/img/sensors_pace.png. The same runs' %Gmm per gyration are
+merged into docs/data/dashpot.csv likewise, and each variant minus S8 at N = 10 printed.
 
 The runs: `VARIANTS=U1 bash scripts/validate_density_scaling.sh SEED ...`, `bash scripts/validate_dashpot.sh
 SEED ...` and `bash scripts/validate_burgers.sh SEED ...`, `OUT=runs/burgers_planned bash scripts/validate_burgers.sh 301 ... 336`
@@ -47,6 +48,15 @@ ORDER = {"U1": 0, "S8": 1, "D8": 2, "B8": 3, "V8": 4, "B8t": 5}
 PLANNED_SEEDS = [str(s) for s in range(301, 337)]
 
 
+def sensors_of(folder):
+    """The sensors of a run's analysis.json ({} when it has none)."""
+    path = os.path.join(folder, "analysis.json")
+    if not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        return json.load(f).get("sensors", {})
+
+
 def found_rows(runs):
     rows = {}
     for variant, (sub, prefix) in FOLDERS.items():
@@ -54,11 +64,9 @@ def found_rows(runs):
         if not os.path.isdir(folder):
             continue
         for name in sorted(os.listdir(folder)):
-            path = os.path.join(folder, name, "analysis.json")
-            if not name.startswith(prefix) or not os.path.exists(path):
+            if not name.startswith(prefix):
                 continue
-            with open(path) as f:
-                sensors = json.load(f).get("sensors", {})
+            sensors = sensors_of(os.path.join(folder, name))
             if "upper" not in sensors or "lower" not in sensors:
                 continue
             up, lo = sensors["upper"], sensors["lower"]
@@ -157,8 +165,8 @@ def planned_test(runs, rows, variant="B8t"):
 def contrast_test(runs, rows):
     """The second planned test of 2026-12-24: B8t minus S8 of (lower - upper) > 0 over seeds 301-336, one-sided
     Wilcoxon signed-rank, a seed stopped in either variant ranked lowest."""
-    b, b_stop, b_miss = planned_diffs(runs, rows, "B8t")
-    s, s_stop, s_miss = planned_diffs(runs, rows, "S8")
+    b, _, b_miss = planned_diffs(runs, rows, "B8t")
+    s, _, s_miss = planned_diffs(runs, rows, "S8")
     if b_miss or s_miss:
         print(f"contrast B8t - S8: {len(set(b_miss) | set(s_miss))} seeds not run yet in one of them; nothing tested")
         return None
@@ -177,13 +185,10 @@ def transition_cycles(runs):
     """Per variant, the two sensors' transition cycle N (pavedem analyze; seed 000 Table 4: the upper needs more)."""
     by_v = {}
     for _, variant, folder in run_folders(runs):
-        path = os.path.join(folder, "analysis.json")
-        if os.path.exists(path):
-            with open(path) as f:
-                sensors = json.load(f).get("sensors", {})
-            if "upper" in sensors and "lower" in sensors:
-                by_v.setdefault(variant, []).append(
-                    (sensors["upper"]["transition_cycle"], sensors["lower"]["transition_cycle"]))
+        sensors = sensors_of(folder)
+        if "upper" in sensors and "lower" in sensors:
+            by_v.setdefault(variant, []).append(
+                (sensors["upper"]["transition_cycle"], sensors["lower"]["transition_cycle"]))
     for v, tc in by_v.items():
         print(f"{v}, transition cycle: upper {st.mean(u for u, _ in tc):.2f}, lower {st.mean(w for _, w in tc):.2f} on "
               f"average; the upper's later in {sum(u > w for u, w in tc)} of {len(tc)}, earlier in "

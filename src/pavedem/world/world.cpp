@@ -895,9 +895,11 @@ std::string World::stability_problem(double max_overlap) const {
                          P.x[p].z(), cause);
   }
   // Which particle it is, for the user: its material and size.
+  const auto material_of = [&](std::uint32_t p) -> const std::string& {
+    return materials[static_cast<std::size_t>(P.material[p])].name;
+  };
   const auto who = [&](std::uint32_t p) {
-    return fmt::format("{}, radius {:.4g} mm", materials[static_cast<std::size_t>(P.material[p])].name,
-                       1e3 * P.radius[p]);
+    return fmt::format("{}, radius {:.4g} mm", material_of(p), 1e3 * P.radius[p]);
   };
   for (std::size_t k = 0; k < pp_.size(); ++k) {
     if (pp_.active[k] != 1) continue;
@@ -906,15 +908,13 @@ std::string World::stability_problem(double max_overlap) const {
     if (d > max_overlap * rmin) {
       // A contact pressed this far is mostly one too soft for the load it carries (the time step is set from the
       // stiffness, so a stable step does not prevent it): name its law and materials, then the other causes.
-      const int mi = P.material[i], mj = P.material[j];
-      const ContactLaw* law = interactions.get(mi, mj);
+      const ContactLaw* law = interactions.get(P.material[i], P.material[j]);
       return fmt::format("particles {} ({}) and {} ({}) overlap by {:.4g} m ({:.0f} % of the smaller radius, limit "
                          "{:.0f} %) at t = {:.9g} s near [{:.6g}, {:.6g}, {:.6g}]; the {} contact between {} and {} is "
                          "likely too soft for the load it carries (stiffen that interaction or its materials), or {}",
                          P.id[i], who(i), P.id[j], who(j), d, 100.0 * d / rmin, 100.0 * max_overlap, time_,
                          P.x[i].x(), P.x[i].y(), P.x[i].z(), law ? law->name() : std::string_view("unknown"),
-                         materials[static_cast<std::size_t>(mi)].name, materials[static_cast<std::size_t>(mj)].name,
-                         cause);
+                         material_of(i), material_of(j), cause);
     }
   }
   for (std::size_t k = 0; k < pw_.size(); ++k) {
