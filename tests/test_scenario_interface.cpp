@@ -1,7 +1,8 @@
-// A scenario that lives only in the tests, registered at run time: the run loop, the checkpoints and the outputs
-// handle it as they handle the built-in ones, with no line of theirs naming it. It drops a sphere on a floor, starts
-// the floor's vibration (a motion component it made, found by its handle) at the first touchdown, writes probe.csv
-// and ends after `bounces` touchdowns.
+// A scenario and a component that live only in the tests, registered at run time: the scene reader, the run loop,
+// the checkpoints, the outputs and `pavedem analyze` handle them as they handle the built-in ones, with no line of
+// theirs naming them. The scenario drops a sphere on a floor, starts the floor's vibration (a motion component it
+// made, found by its handle) at the first touchdown, writes probe.csv, ends after `bounces` touchdowns and has an
+// analysis of its own; the component ([contact_clock]) counts the steps in which the sphere touches the floor.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "pavedem/core/files.hpp"
+#include "pavedem/io/analyze.hpp"
 #include "pavedem/io/run.hpp"
 #include "pavedem/io/scene.hpp"
 #include "pavedem/scenarios/registry.hpp"
@@ -112,8 +114,70 @@ std::unique_ptr<Scenario> read_probe(config::Section& top, SceneContext& ctx) {
   return p;
 }
 
+/// The probe's analysis: its touchdowns from probe.csv (time of the first, how many) and the sphere as the particle
+/// whose contact stress is computed.
+void analyze_probe(RunAnalysis& ra) {
+  const std::optional<Table> t = read_table(ra.run / "probe.csv");
+  if (!t || !t->has("time") || t->rows == 0) {
+    ra.warnings.push_back("probe.csv has no touchdown");
+    return;
+  }
+  ra.result["probe"] = {{"touchdowns", t->rows}, {"first_touchdown_s", t->col.at("time").front()}};
+  ra.stress_particles.push_back({0, "ball"});
+}
+
+/// Counts the steps in which the first particle touches the first wall; `every` > 1 counts only each every-th step.
+class ContactClock final : public Component {
+ public:
+  int every = 1;
+  std::uint64_t steps = 0, touching = 0;
+
+  const char* name() const override { return "contact_clock"; }
+  void open(Scenario&) override {}
+  void open_files(const std::string&, BinaryReader*) override {}
+  void after_step(World& w, Scenario&) override {
+    if (++steps % static_cast<std::uint64_t>(every) != 0) return;
+    const Particles& P = w.particles;
+    if (P.x[0].z() - P.radius[0] < w.walls[0].point.z()) ++touching;
+  }
+  nlohmann::json summary() const override { return {{"touching_steps", touching}, {"steps", steps}}; }
+  std::string describe() const override { return "  clock       counts the steps in contact\n"; }
+  void save(BinaryWriter& out) const override {
+    out.put<std::uint64_t>(steps);
+    out.put<std::uint64_t>(touching);
+  }
+  void restore(BinaryReader& in) override {
+    steps = in.get<std::uint64_t>();
+    touching = in.get<std::uint64_t>();
+  }
+  void save_files(BinaryWriter&) override {}
+};
+
+std::unique_ptr<Component> read_contact_clock(config::Section& t, SceneContext&, Scenario* scenario, bool selected) {
+  if (!selected) t.error("every", "[contact_clock] needs a [probe]");
+  auto c = std::make_unique<ContactClock>();
+  c->every = static_cast<int>(t.integer("every", config::Range::closed(1, 1000)).value_or(1));
+  t.finish();
+  return scenario ? std::move(c) : nullptr;
+}
+
+/// Its analysis: the time in contact, steps x dt (the run's dt from its summary).
+void analyze_contact_clock(RunAnalysis& ra) {
+  const nlohmann::json& c = ra.summary["contact_clock"];
+  ra.result["contact_clock"] = {
+      {"contact_seconds", c["touching_steps"].get<double>() * ra.summary["dt"].get<double>()}};
+}
+
 const bool registered = [] {
-  register_scenario({"probe", {"probe"}, "a sphere dropped on a vibrating floor (tests only)", "probe", &read_probe});
+  register_scenario({"probe",
+                     {"probe"},
+                     "a sphere dropped on a vibrating floor (tests only)",
+                     "probe",
+                     &read_probe,
+                     &analyze_probe,
+                     {"probe.csv"}});
+  register_component(
+      {"contact_clock", "counts the steps in contact (tests only)", &read_contact_clock, &analyze_contact_clock, {}});
   return true;
 }();
 
@@ -185,4 +249,95 @@ TEST(ScenarioInterface, ACheckpointedScenarioResumesBitForBit) {
   EXPECT_EQ(a["probe"], b["probe"]);
   EXPECT_EQ(a["steps"], b["steps"]);
   fs::remove_all(whole), fs::remove_all(split);
+}
+
+TEST(ScenarioInterface, TheScenariosAnalysisRunsInAnalyzeAndFindsARunWithoutItsSummary) {
+  ASSERT_TRUE(registered);
+  const fs::path dir = fs::temp_directory_path() / "pavedem_probe_analyze";
+  fs::remove_all(dir);
+  io::Scene scene = io::load_scene(kScene);
+  io::RunOptions opt;
+  opt.out_dir = dir.string();
+  opt.handle_signals = false;
+  io::run_scene(scene, opt);
+  const double t1 = std::sqrt(2.0 * 0.015 / 9.81);
+  for (bool with_summary : {true, false}) {
+    // Without summary.json (a run stopped early), the scenario is told by its first file, probe.csv.
+    if (!with_summary) fs::remove(dir / "summary.json");
+    fs::remove(dir / "analysis.json");
+    AnalyzeOptions a;
+    a.run_dir = dir.string();
+    a.plots = false;
+    io::analyze(a);
+    const nlohmann::json j = nlohmann::json::parse(slurp(dir / "analysis.json"));
+    ASSERT_TRUE(j.contains("probe")) << with_summary;
+    EXPECT_EQ(j["probe"]["touchdowns"], 4);
+    EXPECT_NEAR(j["probe"]["first_touchdown_s"].get<double>(), t1, 1e-5);  // probe.csv rounds to 1 us
+    EXPECT_FALSE(j.contains("volumetrics"));                               // not a gyratory run
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioInterface, ARegisteredComponentIsReadRunCheckpointedAndAnalysed) {
+  ASSERT_TRUE(registered);
+  const fs::path whole = fs::temp_directory_path() / "pavedem_clock_whole";
+  const fs::path split = fs::temp_directory_path() / "pavedem_clock_split";
+  fs::remove_all(whole), fs::remove_all(split);
+  io::RunOptions opt;
+  opt.handle_signals = false;
+  {
+    io::Scene scene = io::load_scene(kScene, {"contact_clock.every=1"});
+    ASSERT_EQ(scene.scenario->components.size(), 1u);
+    opt.out_dir = whole.string();
+    io::run_scene(scene, opt);
+  }
+  {
+    io::Scene scene = io::load_scene(kScene, {"contact_clock.every=1", "simulation.duration=0.08"});
+    opt.out_dir = split.string();
+    opt.checkpoint_sim = 0.02;
+    io::run_scene(scene, opt);
+    io::RunOptions r;
+    r.handle_signals = false;
+    r.resume_overrides = {"simulation.duration=0.4"};
+    io::resume_run(split.string(), r);
+  }
+  const nlohmann::json a = nlohmann::json::parse(slurp(whole / "summary.json"));
+  const nlohmann::json b = nlohmann::json::parse(slurp(split / "summary.json"));
+  ASSERT_TRUE(a.contains("contact_clock"));
+  EXPECT_EQ(a["contact_clock"]["steps"], a["steps"]);  // it acted after every step of the run
+  EXPECT_EQ(a["contact_clock"], b["contact_clock"]);   // its state went through the checkpoint
+  // The run ends at the step of the 4th touchdown: three whole contacts. A sphere on a wall of its own material
+  // touches for the Hertz time t_c = 2.87 (m^2 / (R E*^2 v))^(1/5) (docs/validation.md, impact tests), at the
+  // impact speeds v0 = sqrt(2 g (h - r)), e v0, e^2 v0 (e = 0.8); damping and the floor's vibration (at most
+  // 2 pi 50 Hz x 0.1 mm = 0.03 m/s against 0.54 m/s) change that by some per cent: 15 % is allowed.
+  const double E = 1e8, nu = 0.25, r = 0.005, m = 2500.0 * 4.0 / 3.0 * M_PI * r * r * r;
+  const double e_star = E / (2.0 * (1.0 - nu * nu)), v0 = std::sqrt(2.0 * 9.81 * 0.015);
+  auto t_c = [&](double v) { return 2.87 * std::pow(m * m / (r * e_star * e_star * v), 0.2); };
+  const double expected = t_c(v0) + t_c(0.8 * v0) + t_c(0.64 * v0);
+  const auto touching = a["contact_clock"]["touching_steps"].get<std::uint64_t>();
+  const double dt = a["dt"].get<double>();
+  EXPECT_NEAR(touching * dt, expected, 0.15 * expected);
+  AnalyzeOptions o;
+  o.run_dir = whole.string();
+  o.plots = false;
+  io::analyze(o);
+  const nlohmann::json j = nlohmann::json::parse(slurp(whole / "analysis.json"));
+  EXPECT_DOUBLE_EQ(j["contact_clock"]["contact_seconds"].get<double>(), touching * dt);
+  fs::remove_all(whole), fs::remove_all(split);
+}
+
+TEST(ScenarioInterface, ARegisteredComponentsTableIsCheckedLikeAnyOther) {
+  ASSERT_TRUE(registered);
+  try {
+    io::load_scene(kScene, {"contact_clock.every=0"});
+    FAIL() << "every = 0 was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("contact_clock.every"), std::string::npos) << e.what();
+  }
+  try {
+    io::load_scene(kScene, {"contact_clock.evrey=2"});
+    FAIL() << "an unknown key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("evrey"), std::string::npos) << e.what();
+  }
 }

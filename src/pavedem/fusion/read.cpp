@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pavedem/fusion/component.hpp"
+
 namespace pavedem::fusion {
 
 using config::Range;
@@ -67,6 +69,22 @@ void read_fusion(Section& f, const fs::path& base, const SensorSet* g, FusionSet
   }
   if (g && g->empty()) f.error("lab_file", "the scene has no [[sensor]] to fuse measurements into");
   f.finish();
+}
+
+std::unique_ptr<Component> read_component(Section& f, SceneContext& ctx, Scenario* scenario, bool selected) {
+  const bool enabled = f.boolean("enabled").value_or(true);
+  SensorSet* sensors = scenario ? scenario->sensor_set() : nullptr;
+  if (!selected || (scenario && !sensors)) {
+    f.error("enabled", "sensor fusion needs a gyratory specimen with sensors: add [mix], [gyratory] and [[sensor]]");
+    f.finish({"lab_file", "rate",    "start",  "end",           "time_offset",        "q_angle",        "q_omega",
+              "r_angle",  "r_omega", "r_cov",  "estimate_r",    "stress_calibration", "lowpass_hz",     "shepard_power",
+              "cutoff",   "correct", "spread", "correct_omega", "on_stream_end",      "stream_timeout", "map"});
+    return nullptr;
+  }
+  FusionSettings settings;
+  read_fusion(f, ctx.base, sensors, settings);
+  if (!enabled || !scenario) return nullptr;
+  return std::make_unique<FusionComponent>(std::move(settings));
 }
 
 }  // namespace pavedem::fusion

@@ -3,31 +3,28 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <csignal>
-#include <cerrno>
-#include <cstring>
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
-#include <fstream>
-#include <map>
-#include <optional>
-#include <sstream>
 
-#include "pavedem/analysis/compaction.hpp"
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
 #include "pavedem/analysis/network.hpp"
-#include "pavedem/analysis/rotation.hpp"
 #include "pavedem/analysis/sensor_file.hpp"
-#include "pavedem/fusion/fusion.hpp"
-#include "pavedem/core/types.hpp"
 #include "pavedem/core/files.hpp"
+#include "pavedem/core/types.hpp"
 #include "pavedem/core/version.hpp"
 #include "pavedem/io/report_py.hpp"
+#include "pavedem/scenarios/registry.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -37,13 +34,6 @@ namespace pavedem::io {
 namespace {
 
 constexpr int kInterrupted = -1000;
-
-/// A run's sensors.csv with at least one row (a run without sensor particles writes its header only).
-bool has_sensor_rows(const fs::path& run) {
-  std::ifstream in(run / "sensors.csv");
-  std::string line;
-  return std::getline(in, line) && std::getline(in, line) && !line.empty();
-}
 
 /// Runs `args` (argv, the program first) with its standard output and error into `log`; its exit status, or -1 when
 /// it could not start, or kInterrupted after `interrupted` said so (the child is ended first).
@@ -94,215 +84,18 @@ int run_child(const std::vector<std::string>& args, std::string& log, const std:
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-/// A CSV file with a header as named numeric columns (non-numeric cells become NaN).
-struct Table {
-  std::vector<std::string> header;
-  std::map<std::string, std::vector<double>> col;
-  std::size_t rows = 0;
-  bool has(const std::string& c) const { return col.count(c) > 0; }
-};
-
-std::optional<Table> read_table(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  Table t;
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    if (t.header.empty()) {
-      t.header = cells;
-      for (const auto& h : cells) t.col[h];
-      continue;
-    }
-    for (std::size_t k = 0; k < t.header.size(); ++k) {
-      double v = std::nan("");
-      if (k < cells.size()) {
-        char* end = nullptr;
-        v = std::strtod(cells[k].c_str(), &end);
-        if (end == cells[k].c_str()) v = std::nan("");
-      }
-      t.col[t.header[k]].push_back(v);
-    }
-    ++t.rows;
+/// The scenario whose run folder `run` is: the one its summary.json names, else the first whose first file is there
+/// (a run stopped before its summary was written), or null.
+const ScenarioEntry* scenario_of_run(const fs::path& run, const json& summary) {
+  if (summary.contains("scenario") && summary["scenario"].is_string()) {
+    for (const ScenarioEntry& e : scenarios())
+      if (e.name == summary["scenario"].get<std::string>()) return &e;
+    return nullptr;
   }
-  return t;
-}
-
-json fit_json(const analysis::SensorSummary& s) {
-  json j;
-  j["transition_cycle"] = s.transition_cycle;
-  j["stabilised_relative_rotation_deg"] = s.stabilised_deg;
-  j["break_point_cycle"] = s.fit.ok ? json(s.fit.break_x) : json(nullptr);
-  j["slope_before_deg_per_cycle"] = s.fit.ok ? json(s.fit.slope1) : json(nullptr);
-  j["slope_after_deg_per_cycle"] = s.fit.ok ? json(s.fit.slope2) : json(nullptr);
-  j["end_minimum_relative_rotation_deg"] = s.end_minimum_deg;
-  j["cycles_analysed"] = s.cycles.size();
-  if (!s.cycles.empty()) {
-    j["first_relative_rotation_deg"] = s.cycles.front().combined;
-    j["last_relative_rotation_deg"] = s.cycles.back().combined;
-  }
-  return j;
-}
-
-json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-/// The lab-time length of a gyration and the lab time at which gyration 0 began, from a run's gyrations.csv.
-bool gyration_timing(Table& gyr, double& cycle, double& t0) {
-  if (!gyr.has("gyration") || !gyr.has("lab_time") || gyr.rows < 2) return false;
-  const auto& n = gyr.col["gyration"];
-  const auto& lt = gyr.col["lab_time"];
-  cycle = analysis::median_step(lt) / std::max(1.0, analysis::median_step(n));
-  if (!(cycle > 0.0)) return false;
-  t0 = lt[0] - n[0] * cycle;
-  return true;
-}
-
-/// The samples of `s` within [t0, t1].
-analysis::SensorSeries within(const analysis::SensorSeries& s, double t0, double t1) {
-  analysis::SensorSeries out;
-  for (std::size_t k = 0; k < s.t.size(); ++k) {
-    if (s.t[k] < t0 || s.t[k] > t1) continue;
-    out.t.push_back(s.t[k]);
-    for (int a = 0; a < 3; ++a) out.angle[a].push_back(s.angle[a][k]);
-  }
-  return out;
-}
-
-fusion::LabSeries as_lab_series(const analysis::SensorSeries& s, double shift) {
-  fusion::LabSeries l;
-  for (double t : s.t) l.t.push_back(t - shift);
-  l.angle = s.angle;
-  return l;
-}
-
-/// Root mean square over the model's samples (within the measurement's time span) of the angle difference, combined
-/// over the three axes: sqrt(mean(dx^2 + dy^2 + dz^2)), deg.
-double rms_angle_error(const analysis::SensorSeries& model, const fusion::LabSeries& meas) {
-  double sum = 0.0;
-  std::size_t n = 0;
-  if (meas.t.size() < 2) return std::nan("");
-  for (std::size_t k = 0; k < model.t.size(); ++k) {
-    if (model.t[k] < meas.t.front() || model.t[k] > meas.t.back()) continue;
-    const Vec3 m = meas.angle_at(model.t[k]);
-    for (int a = 0; a < 3; ++a) sum += (model.angle[a][k] - m[a]) * (model.angle[a][k] - m[a]);
-    ++n;
-  }
-  return n ? std::sqrt(sum / static_cast<double>(n)) : std::nan("");
-}
-
-/// Fusion comparison (Wang et al. 2025, Figs. 10-14, Table 5): the fused model (this run), the measurement it was
-/// fused with, and the unfused model of the same scene (--baseline), per fused sensor: relative rotation curves,
-/// transition cycle, stabilised and percent relative rotation, and the angle error against the measurement.
-void compare_fusion(const AnalyzeOptions& o, const analysis::StressCalibration* cal, const json& run_summary,
-                    double cycle, double t0, json& j, AnalyzeResult& res) {
-  const json& fu = run_summary["fusion"];
-  const fs::path run(o.run_dir);
-  std::vector<std::string> names, labs;
-  if (fu.contains("sensors")) names = fu["sensors"].get<std::vector<std::string>>();
-  if (fu.contains("lab_sensors")) labs = fu["lab_sensors"].get<std::vector<std::string>>();
-  const double offset = fu.value("time_offset_s", 0.0);
-  // The measurement: the lab file when there was one (all its samples), else what fusion.csv recorded of a stream.
-  std::map<std::string, analysis::SensorSeries> meas;
-  std::string meas_source;
-  const std::string lab_file = o.sensor_file.empty() ? fu.value("lab_file", std::string()) : o.sensor_file;
-  if (!lab_file.empty() && fs::exists(lab_file)) {
-    meas = analysis::read_sensor_file(lab_file, cal).sensors;
-    meas_source = lab_file;
-  } else if (fs::exists(run / "fusion.csv")) {
-    meas_source = (run / "fusion.csv").string() + " (measured_deg at the updates)";
-    std::ifstream in(run / "fusion.csv");
-    std::string line;
-    std::getline(in, line);
-    while (std::getline(in, line)) {  // time,sensor,axis,predicted,measured,...
-      std::vector<std::string> c;
-      std::stringstream ls(line);
-      for (std::string cell; std::getline(ls, cell, ',');) c.push_back(cell);
-      if (c.size() < 5) continue;
-      analysis::SensorSeries& s = meas[c[1]];
-      const int a = c[2] == "x" ? 0 : (c[2] == "y" ? 1 : 2);
-      if (a == 0) s.t.push_back(std::strtod(c[0].c_str(), nullptr) + offset);
-      if (s.angle[a].size() < s.t.size()) s.angle[a].push_back(std::strtod(c[4].c_str(), nullptr));
-    }
-    labs = names;  // fusion.csv names the model's sensors
-  }
-  std::map<std::string, analysis::SensorSeries> fused, original;
-  if (fs::exists(run / "sensors.csv")) fused = analysis::read_sensor_file((run / "sensors.csv").string()).sensors;
-  double bcycle = cycle, bt0 = t0;
-  if (!o.baseline.empty()) {
-    const fs::path b(o.baseline);
-    if (!fs::exists(b / "sensors.csv")) {
-      res.warnings.push_back(fmt::format("--baseline {}: no sensors.csv", o.baseline));
-    } else {
-      original = analysis::read_sensor_file((b / "sensors.csv").string()).sensors;
-      if (auto g = read_table(b / "gyrations.csv"); !g || !gyration_timing(*g, bcycle, bt0))
-        res.warnings.push_back(fmt::format("--baseline {}: no gyration timing; the fused run's is used", o.baseline));
-    }
-  }
-  json out;
-  out["measurement"] = meas_source;
-  out["baseline"] = o.baseline.empty() ? json(nullptr) : json(o.baseline);
-  std::string rows;
-  for (std::size_t k = 0; k < names.size(); ++k) {
-    const std::string& name = names[k];
-    const std::string lab = k < labs.size() ? labs[k] : name;
-    auto mi = meas.find(lab);
-    if (mi == meas.end() && meas.size() == 1) mi = meas.begin();
-    if (mi == meas.end() || !fused.count(name)) {
-      res.warnings.push_back(fmt::format("fusion comparison: no measurement or model record of sensor {}", name));
-      continue;
-    }
-    // The measurement on the run's lab clock.
-    analysis::SensorSeries m = mi->second;
-    for (double& t : m.t) t -= offset;
-    const fusion::LabSeries ml = as_lab_series(mi->second, offset);
-    const analysis::SensorSummary sm = analysis::summarise_sensor(name, m.t, m.angle, cycle, t0);
-    // The models over the measurement's span only: after it ends, fusion stops and the comparison would mix fused
-    // and unfused cycles.
-    if (m.t.empty()) continue;
-    const double lo = m.t.front() - 1e-9, hi = m.t.back() + 1e-9;
-    const analysis::SensorSeries fs = within(fused[name], lo, hi);
-    const analysis::SensorSummary sf = analysis::summarise_sensor(name, fs.t, fs.angle, cycle, t0);
-    json e;
-    e["lab_sensor"] = mi->first;
-    e["measured"] = fit_json(sm);
-    e["fused"] = fit_json(sf);
-    e["rms_angle_error_deg"]["fused"] = number_or_null(rms_angle_error(fs, ml));
-    e["measured_span_s"] = {m.t.front(), m.t.back()};
-    std::optional<analysis::SensorSummary> so;
-    if (original.count(name)) {
-      const analysis::SensorSeries os = within(original[name], lo, hi);
-      so = analysis::summarise_sensor(name, os.t, os.angle, bcycle, bt0);
-      e["original"] = fit_json(*so);
-      e["rms_angle_error_deg"]["original"] = number_or_null(rms_angle_error(os, ml));
-      const double a = rms_angle_error(fs, ml), b = rms_angle_error(os, ml);
-      e["rms_error_fused_over_original"] = number_or_null(a / b);
-      e["transition_cycle_error"] = {{"fused", sf.transition_cycle - sm.transition_cycle},
-                                     {"original", so->transition_cycle - sm.transition_cycle}};
-    }
-    out["sensors"][name] = e;
-    auto find = [](const analysis::SensorSummary& s, int c, bool percent) -> std::string {
-      for (std::size_t q = 0; q < s.cycles.size(); ++q)
-        if (s.cycles[q].cycle == c) return fmt::format("{:.9g}", percent ? s.percent[q] : s.cycles[q].combined);
-      return "";
-    };
-    int last = 0;
-    for (const auto* s : {&sm, &sf}) last = std::max(last, s->cycles.empty() ? 0 : s->cycles.back().cycle);
-    if (so && !so->cycles.empty()) last = std::max(last, so->cycles.back().cycle);
-    for (int c = 1; c <= last; ++c)
-      rows += fmt::format("{},{},{},{},{},{},{},{}\n", name, c, find(sm, c, false), find(sf, c, false),
-                          so ? find(*so, c, false) : "", find(sm, c, true), find(sf, c, true),
-                          so ? find(*so, c, true) : "");
-  }
-  j["fusion"] = out;
-  write_atomic((run / "fusion_comparison.csv").string(),
-               "sensor,gyration,rr_measured_deg,rr_fused_deg,rr_original_deg,percent_rr_measured,percent_rr_fused,"
-               "percent_rr_original\n" +
-                   rows);
+  std::error_code ec;
+  for (const ScenarioEntry& e : scenarios())
+    if (!e.files.empty() && fs::exists(run / e.files.front(), ec)) return &e;
+  return nullptr;
 }
 
 }  // namespace
@@ -310,7 +103,6 @@ void compare_fusion(const AnalyzeOptions& o, const analysis::StressCalibration* 
 AnalyzeResult analyze(const AnalyzeOptions& o) {
   std::optional<analysis::StressCalibration> calibration;
   if (!o.stress_calibration.empty()) calibration = analysis::StressCalibration::load(o.stress_calibration);
-  const analysis::StressCalibration* cal = calibration ? &*calibration : nullptr;
   if (o.run_dir.empty() && o.sensor_file.empty())
     throw InputError("pavedem analyze needs a run folder or --sensor-file (or both)");
   if (!o.run_dir.empty() && !fs::is_directory(o.run_dir))
@@ -323,8 +115,12 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
           ? o.run_dir
           : (fs::path(o.sensor_file).parent_path() / (fs::path(o.sensor_file).stem().string() + "_analysis")).string();
   fs::create_directories(res.out_dir);
-  const fs::path out(res.out_dir);
-  json j;
+  RunAnalysis ra(o);
+  ra.calibration = calibration ? &*calibration : nullptr;
+  ra.run = o.run_dir;
+  ra.out = res.out_dir;
+  const fs::path& out = ra.out;
+  json& j = ra.result;
   j["pavedem_version"] = version();
   j["git_commit"] = git_commit();
   j["methods"] = {
@@ -338,130 +134,51 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
       {"stabilised_relative_rotation", "mean rr_deg over the cycles after the transition cycle"},
       {"percent_relative_rotation", "smallest rr_deg over the last 10 % of the cycles / rr_deg of the cycle x 100"}};
 
-  // The run's summary: sensor names, ids and heights.
-  json run_summary;
+  // The run's summary and the scenario that made it.
+  const ScenarioEntry* scenario = nullptr;
   if (!o.run_dir.empty()) {
-    const fs::path sp = fs::path(o.run_dir) / "summary.json";
+    const fs::path sp = ra.run / "summary.json";
     try {
       std::ifstream in(sp);
-      if (in) run_summary = json::parse(in);
+      if (in) ra.summary = json::parse(in);
     } catch (const std::exception& e) {
       res.warnings.push_back(fmt::format("{}: unreadable ({})", sp.string(), e.what()));
     }
+    scenario = scenario_of_run(ra.run, ra.summary);
   }
-  const json no_sensors = json::array();
-  const json& run_sensors = run_summary.contains("gyratory") && run_summary["gyratory"].contains("sensors")
-                                ? run_summary["gyratory"]["sensors"]
-                                : no_sensors;
-
-  // Gyration timing and volumetrics of the run.
-  std::optional<Table> gyr;
-  if (!o.run_dir.empty()) gyr = read_table(fs::path(o.run_dir) / "gyrations.csv");
-  double model_cycle = 0.0, model_t0 = 0.0;
-  const bool model_timing = gyr && gyration_timing(*gyr, model_cycle, model_t0);
-  if (gyr && gyr->has("gyration") && gyr->has("gmm_percent") && gyr->has("height_mm")) {
-    std::vector<analysis::GyrationPoint> pts;
-    for (std::size_t k = 0; k < gyr->rows; ++k)
-      if (gyr->col["gyration"][k] >= 1)
-        pts.push_back(
-            {static_cast<int>(gyr->col["gyration"][k]), gyr->col["height_mm"][k], gyr->col["gmm_percent"][k]});
-    const analysis::Volumetrics v = analysis::volumetrics(pts, o.n_ini, o.n_des, o.n_max);
-    j["volumetrics"] = {{"n_ini", o.n_ini},
-                        {"n_des", o.n_des},
-                        {"n_max", o.n_max},
-                        {"gmm_percent_at_n_ini", number_or_null(v.gmm_ini)},
-                        {"gmm_percent_at_n_des", number_or_null(v.gmm_des)},
-                        {"gmm_percent_at_n_max", number_or_null(v.gmm_max)},
-                        {"height_mm_at_n_ini", number_or_null(v.height_ini_mm)},
-                        {"height_mm_at_n_des", number_or_null(v.height_des_mm)},
-                        {"height_mm_at_n_max", number_or_null(v.height_max_mm)},
-                        {"densification_slope_percent_per_decade", number_or_null(v.slope_per_decade)},
-                        {"gmm_percent_at_n1_on_the_line", number_or_null(v.slope_intercept)}};
-    if (pts.empty()) res.warnings.push_back("gyrations.csv has no gyration rows yet");
-    if (run_summary.contains("gyratory") && run_summary["gyratory"].contains("volumetric_warning"))
-      res.warnings.push_back(run_summary["gyratory"]["volumetric_warning"].get<std::string>());
-  }
-
-  // Sensors: the model's and the lab's.
-  std::string rows;
-  auto add_sensors = [&](const analysis::SensorFile& f, const std::string& source, double cycle,
-                         std::optional<double> t0, const std::string& prefix) {
-    for (const auto& [name, s] : f.sensors) {
-      const double start = t0 ? *t0 : (s.t.empty() ? 0.0 : s.t.front());
-      const analysis::SensorSummary sum = analysis::summarise_sensor(prefix + name, s.t, s.angle, cycle, start);
-      json e = fit_json(sum);
-      e["source"] = source;
-      e["cycle_seconds"] = cycle;
-      e["first_cycle_starts_s"] = start;
-      j["sensors"][prefix + name] = e;
-      if (sum.cycles.empty())
-        res.warnings.push_back(fmt::format("sensor {}: no complete gyration cycle in the record", prefix + name));
-      for (std::size_t k = 0; k < sum.cycles.size(); ++k) {
-        const auto& c = sum.cycles[k];
-        rows += fmt::format("{},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{}\n", prefix + name, c.cycle, c.rr[0], c.rr[1],
-                            c.rr[2], c.combined, sum.percent[k], source);
-      }
-    }
-  };
   const bool both = !o.run_dir.empty() && !o.sensor_file.empty();
-  if (!o.run_dir.empty() && has_sensor_rows(o.run_dir)) {
-    const analysis::SensorFile f = analysis::read_sensor_file((fs::path(o.run_dir) / "sensors.csv").string());
-    for (const auto& w : f.warnings) res.warnings.push_back(w);
-    const double cycle = model_timing ? model_cycle : 60.0 / (o.rpm > 0.0 ? o.rpm : 30.0);
-    if (!model_timing)
-      res.warnings.push_back(
-          "gyrations.csv gives no gyration timing: cycles of the model sensors are taken from "
-          "their first sample at the --rpm speed");
-    add_sensors(f, "model", cycle, model_timing ? std::optional<double>(model_t0) : std::nullopt, both ? "model:" : "");
-  }
+  ra.model_prefix = both ? "model:" : "";
+  ra.warnings = std::move(res.warnings);
+
+  // The scenario's own measures (the gyratory volumetrics and model sensors), then a lab file's sensors, then each
+  // component's (the fusion comparison).
+  if (scenario && scenario->analyze) scenario->analyze(ra);
   if (!o.sensor_file.empty()) {
-    const analysis::SensorFile f = analysis::read_sensor_file(o.sensor_file, cal);
-    for (const auto& w : f.warnings) res.warnings.push_back(w);
+    const analysis::SensorFile f = analysis::read_sensor_file(o.sensor_file, ra.calibration);
+    for (const auto& w : f.warnings) ra.warnings.push_back(w);
     const double rpm = o.rpm > 0.0 ? o.rpm : 30.0;
-    if (o.rpm <= 0.0) res.warnings.push_back("--rpm not given: the lab file is taken at 30 rpm");
+    if (o.rpm <= 0.0) ra.warnings.push_back("--rpm not given: the lab file is taken at 30 rpm");
     j["lab_file"] = {{"path", o.sensor_file},
                      {"rpm", rpm},
                      {"rows_read", f.rows_read},
                      {"rows_used", f.rows_used},
                      {"angles_from_quaternion", f.from_quaternion}};
-    add_sensors(f, "lab", 60.0 / rpm, std::nullopt, both ? "lab:" : "");
+    ra.add_sensors(f, "lab", 60.0 / rpm, std::nullopt, both ? "lab:" : "");
   }
-  if (!o.run_dir.empty() && run_summary.contains("fusion") && model_timing)
-    compare_fusion(o, cal, run_summary, model_cycle, model_t0, j, res);
-  else if (!o.baseline.empty())
-    res.warnings.push_back("--baseline is for a run with [fusion] and its gyration timing: ignored");
-  // Sensor heights from the run's summary: stabilised relative rotation against height (Wang et al. 2025, Fig. 9).
-  if (!o.run_dir.empty() && j.contains("sensors")) {
-    std::vector<double> hs, rs;
-    for (const json& sj : run_sensors) {
-      if (!sj.contains("name") || !sj.contains("height_final_mm")) continue;
-      const std::string key = (both ? "model:" : "") + sj["name"].get<std::string>();
-      if (!j["sensors"].contains(key)) continue;
-      j["sensors"][key]["height_final_mm"] = sj["height_final_mm"];
-      if (j["sensors"][key]["cycles_analysed"].get<std::size_t>() > 0) {
-        hs.push_back(sj["height_final_mm"].get<double>());
-        rs.push_back(j["sensors"][key]["stabilised_relative_rotation_deg"].get<double>());
-      }
-    }
-    const analysis::LineFit f = analysis::line_fit(hs, rs);
-    if (f.ok)
-      j["stabilised_vs_height"] = {{"sensors", hs.size()},
-                                   {"slope_deg_per_mm", f.slope},
-                                   {"intercept_deg", f.intercept},
-                                   {"r2", f.r2},
-                                   {"r2_adjusted", f.r2_adjusted}};
-  }
-  if (j.contains("sensors") || !o.sensor_file.empty() || (!o.run_dir.empty() && has_sensor_rows(o.run_dir)))
+  if (!o.run_dir.empty())
+    for (const ComponentEntry& c : components())
+      if (c.analyze && ra.summary.contains(c.name)) c.analyze(ra);
+  if (!o.baseline.empty() && !ra.baseline_used)
+    ra.warnings.push_back("--baseline is for a run with [fusion] and its gyration timing: ignored");
+  if (j.contains("sensors") || !o.sensor_file.empty() || (!o.run_dir.empty() && has_sensor_rows(ra.run)))
     write_atomic((out / "relative_rotation.csv").string(),
-                 "sensor,gyration,rr_x_deg,rr_y_deg,rr_z_deg,rr_deg,percent_rr,source\n" + rows);
+                 "sensor,gyration,rr_x_deg,rr_y_deg,rr_z_deg,rr_deg,percent_rr,source\n" + ra.rotation_rows());
+  res.warnings = std::move(ra.warnings);
 
-  // Which particles get their contact stress: those asked for, else the run's sensors (name -> id).
+  // Which particles get their contact stress: those asked for, else the scenario's choice (the sensors).
   std::vector<std::pair<long long, std::string>> chosen;
   for (long long id : o.particles) chosen.push_back({id, std::to_string(id)});
-  if (chosen.empty())
-    for (const json& sj : run_sensors)
-      if (sj.contains("id") && sj.contains("name"))
-        chosen.push_back({sj["id"].get<long long>(), sj["name"].get<std::string>()});
+  if (chosen.empty()) chosen = ra.stress_particles;
 
   // Contact networks written by the run (contacts_*.csv).
   std::string stress_rows;

@@ -18,6 +18,7 @@
 #include "pavedem/fusion/component.hpp"
 #include "pavedem/io/signals.hpp"
 #include "pavedem/output/output.hpp"
+#include "pavedem/scenarios/registry.hpp"
 
 namespace pavedem::io {
 
@@ -492,52 +493,43 @@ constexpr const char* kCopyResumed = "# resumed at ";
 }  // namespace
 
 namespace {
-/// The files pavedem writes into a run folder (the run's, its scenario's and the analysis'), by name or pattern.
+/// The files pavedem writes into a run folder: the run's and the analysis' (below), and those of every scenario and
+/// component known (their registry entries list them), by name or pattern.
 bool is_pavedem_file(const std::string& name) {
-  static const char* const names[] = {"particles.csv",
-                                      "energy.csv",
-                                      "walls.csv",
-                                      "summary.json",
-                                      kSceneCopyFile,
-                                      kCheckpointFile,
-                                      "particles.pvd",
-                                      "walls.pvd",
-                                      "gyrations.csv",
-                                      "layers.csv",
-                                      "sensors.csv",
-                                      "tracked.csv",
-                                      "fusion.csv",
-                                      "gyrations.pvd",
-                                      "gyration_walls.pvd",
-                                      "analysis.json",
-                                      "relative_rotation.csv",
-                                      "particle_stress.csv",
-                                      "force_pdf.csv",
-                                      "directional_force.csv",
-                                      "fusion_comparison.csv",
-                                      "report.html",
-                                      ".report.py",
-                                      "compaction_curve.png",
-                                      "layer_density.png",
-                                      "relative_rotation.png",
-                                      "percent_relative_rotation.png",
-                                      "sensor_stress.png",
-                                      "stabilised_vs_height.png",
-                                      "force_pdf.png",
-                                      "directional_force.png"};
+  static const char* const own[] = {"particles.csv",
+                                    "energy.csv",
+                                    "walls.csv",
+                                    "summary.json",
+                                    kSceneCopyFile,
+                                    kCheckpointFile,
+                                    "particles.pvd",
+                                    "walls.pvd",
+                                    "particles_*.vtp",
+                                    "walls_*.vtp",
+                                    "contacts_*.vtp",
+                                    "contacts_*.csv",
+                                    "analysis.json",
+                                    "relative_rotation.csv",
+                                    "particle_stress.csv",
+                                    "force_pdf.csv",
+                                    "directional_force.csv",
+                                    "report.html",
+                                    ".report.py",
+                                    "relative_rotation.png",
+                                    "percent_relative_rotation.png",
+                                    "sensor_stress.png",
+                                    "force_pdf.png",
+                                    "directional_force.png"};
   std::string n = name;
   if (n.size() > 4 && n.compare(n.size() - 4, 4, ".tmp") == 0) n.resize(n.size() - 4);  // an interrupted write
-  for (const char* k : names)
-    if (n == k) return true;
-  auto starts = [&](const char* p) { return n.rfind(p, 0) == 0; };
-  auto ends = [&](const char* e) {
-    const std::size_t l = std::strlen(e);
-    return n.size() >= l && n.compare(n.size() - l, l, e) == 0;
-  };
-  if (ends(".vtp") && (starts("particles_") || starts("walls_") || starts("gyration_") || starts("contacts_")))
-    return true;
-  if (ends(".csv") && starts("contacts_")) return true;
-  if (ends(".png") && starts("fusion_")) return true;
+  for (const char* k : own)
+    if (file_matches(k, n)) return true;
+  for (const ScenarioEntry& e : scenarios())
+    for (const std::string& k : e.files)
+      if (file_matches(k, n)) return true;
+  for (const ComponentEntry& e : components())
+    for (const std::string& k : e.files)
+      if (file_matches(k, n)) return true;
   return false;
 }
 

@@ -10,8 +10,6 @@
 #include <limits>
 
 #include "pavedem/config/section.hpp"
-#include "pavedem/fusion/component.hpp"
-#include "pavedem/fusion/read.hpp"
 #include "pavedem/io/readers.hpp"
 #include "pavedem/scenarios/registry.hpp"
 
@@ -184,23 +182,12 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
       if (!every_given) scene.output.every = scene.duration / 100.0;
     }
   }
-  // [fusion]: a component of a scenario with sensor particles.
-  if (auto f = top.sub("fusion")) {
-    const bool enabled = f->boolean("enabled").value_or(true);
-    SensorSet* sensors = scene.scenario ? scene.scenario->sensor_set() : nullptr;
-    if (!scenario_table || (scene.scenario && !sensors)) {
-      f->error("enabled", "sensor fusion needs a gyratory specimen with sensors: add [mix], [gyratory] and [[sensor]]");
-      f->finish({"lab_file",      "rate",           "start",   "end",     "time_offset", "q_angle",
-                 "q_omega",       "r_angle",        "r_omega", "r_cov",   "estimate_r",  "stress_calibration",
-                 "lowpass_hz",    "shepard_power",  "cutoff",  "correct", "spread",      "correct_omega",
-                 "on_stream_end", "stream_timeout", "map"});
-    } else {
-      fusion::FusionSettings settings;
-      fusion::read_fusion(*f, ctx.base, sensors, settings);
-      if (enabled && scene.scenario)
-        scene.scenario->components.push_back(std::make_unique<fusion::FusionComponent>(std::move(settings)));
-    }
-  }
+  // The components a scenario carries ([fusion]), each read by its registry entry.
+  for (const ComponentEntry& c : components())
+    if (auto t = top.sub(c.name))
+      if (std::unique_ptr<Component> made = c.read(*t, ctx, scene.scenario.get(), scenario_table);
+          made && scene.scenario)
+        scene.scenario->components.push_back(std::move(made));
   // [[fill]] last: it avoids every sphere placed before it. Placement is skipped once anything is wrong.
   {
     auto fills = top.subs("fill");
