@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # What sensor fusion costs (docs/benchmarks.md, "Sensor fusion"): the Wang et al. 2025 example
-# (examples/seed000_ac.toml, 12,418 spheres, two sensors) run for GYR gyrations without fusion, then with [fusion] at
+# (examples/wang2025_ac.toml, 12,418 spheres, two sensors) run for GYR gyrations without fusion, then with [fusion] at
 # 16 Hz of lab time from a lab file made of the first run's sensors (pavedem make-lab-file), then (STREAM=1) with the
 # same file replayed at lab speed through standard input (scripts/replay_lab_file.py), which shows whether the model
 # keeps up with a live sensor. The replay starts with the run, so the stream is ahead by the settling time from the
@@ -22,7 +22,7 @@ STREAM=${STREAM:-1}
 WORK=$ROOT/bench/work/fusion
 PY=/usr/bin/python3
 mkdir -p "$WORK" "$ROOT/bench/results"
-SCENE=$ROOT/examples/seed000_ac.toml
+SCENE=$ROOT/examples/wang2025_ac.toml
 SET=(--set "gyratory.gyrations=$GYR" "gyratory.settle_max=$SETTLE_MAX" "gyratory.settle_min=0.05"
      "gyratory.vtk_at=[]" "gyratory.layers_at=[0]" "output.progress=false")
 say() { echo "[fusion_overhead $(date +%H:%M:%S)] $*" >&2; }
@@ -54,7 +54,7 @@ p, f = s("plain"), s("fused")
 wp, wf = p["gyratory"]["wall_seconds_per_gyration"], f["gyratory"]["wall_seconds_per_gyration"]
 fu = f["fusion"]
 rate = lambda j: j["particle_steps_per_second"]  # noqa: E731  (whole run, settling and loading included)
-lines = [f"# Sensor fusion overhead, {rev}, {p['particles']} spheres (examples/seed000_ac.toml), {gyr} gyration(s), "
+lines = [f"# Sensor fusion overhead, {rev}, {p['particles']} spheres (examples/wang2025_ac.toml), {gyr} gyration(s), "
          f"{threads} thread(s)", "",
          "| run | wall s in all | particle-steps/s (whole run) | overhead by throughput | wall s per gyration | "
          "fusion updates | s in the updates | share of the run's wall time | stream lag at the first update / at the end, lab s |",

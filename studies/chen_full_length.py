@@ -4,8 +4,9 @@ is its curve linear in log N, and which half of it compacts first (their Fig. 6)
 gradations of Chen, Huang and Shu".)
 
 Usage: /usr/bin/python3 studies/chen_full_length.py RUN NAME
-  RUN   a run folder of an examples/seed004_*.toml run to its 100 gyrations, e.g.
-        `pavedem run examples/seed004_upper.toml --out runs/chen_upper_full --threads 2` (about an hour on 2 threads)
+  RUN   a run folder of an examples/chen_huang_shu_*.toml run to its 100 gyrations, e.g.
+        `pavedem run examples/chen_huang_shu_upper.toml --out runs/chen_upper_full --threads 2` (about an hour on 2
+        threads)
   NAME  the name the outputs carry, e.g. upper
 From the run's own outputs: the height and estimated %Gmm per gyration (gyrations.csv), pavedem's log-N line over
 gyrations 1 to the last (`pavedem analyze --nini 1 --ndes LAST`), the coarse packing and air voids (summary.json);

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Study: how Chen, Huang and Shu's five gradations pack (their Table 2: coarse packing and estimated air voids) and
 # whether their top compacts before their bottom (their Fig. 6) (docs/validation.md, "The gradations of Chen, Huang
-# and Shu"). Runs examples/seed004_{upper,mid,lower,sma,superpave}.toml into ${OUT}<gradation>/ (OUT defaults to
+# and Shu"). Runs examples/chen_huang_shu_{upper,mid,lower,sma,superpave}.toml into ${OUT}<gradation>/ (OUT defaults to
 # runs/chen_gradations_) and prints, from each run's summary.json, the coarse packing and estimated air voids at its
 # last gyration beside Table 2, and, computed here from layers.csv, the packing the lower and the upper half of the
 # layers gained from gyration 0 to 20 and from 20 to the last. Extra arguments go to every run. The runs behind
@@ -18,7 +18,7 @@ cd "$(dirname "$0")/.."
 OUT=${OUT:-runs/chen_gradations_}
 if [ -z "${SKIP_RUNS:-}" ]; then
   for g in upper mid lower sma superpave; do
-    [ -f "${OUT}$g/summary.json" ] || ./build/pavedem run "examples/seed004_$g.toml" --out "${OUT}$g" "$@"
+    [ -f "${OUT}$g/summary.json" ] || ./build/pavedem run "examples/chen_huang_shu_$g.toml" --out "${OUT}$g" "$@"
   done
 fi
 PYTHONPATH=studies /usr/bin/python3 - "$OUT" "${CSV:-}" <<'PY'

@@ -26,7 +26,7 @@ done
 run() {  # gradation|seed
   IFS='|' read -r g s <<<"$1"
   local d=${OUT}${g}_s$s
-  ./build/pavedem run "examples/seed004_$g.toml" --out "$d" --threads 1 --set simulation.seed="$s" \
+  ./build/pavedem run "examples/chen_huang_shu_$g.toml" --out "$d" --threads 1 --set simulation.seed="$s" \
     --set gyratory.gyrations=20 --set simulation.density_scaling=16 --set 'material[0].youngs_modulus=1e9' \
     >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
 }

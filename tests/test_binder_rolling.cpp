@@ -115,7 +115,7 @@ TEST(BinderFilm, DissipatesAsItsViscosityImplies) {
 
 TEST(BinderFilm, FilmThicknessFromBinderContent) {
   // Equal spheres: 4/3 pi ((R + t)^3 - R^3) N = V_b with V_b / V_p = P / (1 - P) rho_p / rho_b.
-  const double R = 4e-3, rho = 2650, P = 0.058, rho_b = 1030;  // seed 000: 5.8 % binder
+  const double R = 4e-3, rho = 2650, P = 0.058, rho_b = 1030;  // Wang et al. 2025: 5.8 % binder
   const double m = rho * 4.0 / 3.0 * kPi * R * R * R;
   const std::vector<double> radii(50, R), masses(50, m);
   const double t = derive_binder_film(radii, masses, P, rho_b);

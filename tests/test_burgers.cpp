@@ -25,7 +25,7 @@ using Elements = BurgersLaw::Elements;
 const Elements kNormal{2.0e4, 2.0e3, 5.0e4, 2.0e4};
 const Elements kShear{1.0e4, 1.0e3, 2.0e4, 1.0e4};
 
-// Seed 004 Table 1, Superpave mastic at 150 C: E1 = 19.960 MPa, eta1 = 1030.856 MPa s (Maxwell),
+// Chen, Huang and Shu's Table 1, Superpave mastic at 150 C: E1 = 19.960 MPa, eta1 = 1030.856 MPa s (Maxwell),
 // E2 = 19.255 MPa, eta2 = 3.717 MPa s (Kelvin), in the macro form.
 const std::string kTable1Keys = R"(model = "burgers"
 maxwell_modulus = 19.960e6
@@ -265,7 +265,7 @@ TEST(Burgers, TensionSwitchAndCoulombCap) {
 }
 
 TEST(Burgers, MacroValuesBecomeMicroValuesPerContact) {
-  // Seed 004 Table 1 (kTable1Keys).
+  // Chen, Huang and Shu's Table 1 (kTable1Keys).
   const Material m{"mastic", 2400, 1e7, 0.3};
   const std::string keys = kTable1Keys;
   const auto law = law_from_toml(keys, m, m);
@@ -408,9 +408,9 @@ namespace {
 
 /// Stones and mastic balls poured into a box and left to settle, as in the gyratory scenes with Burger's mastic
 /// (studies/burgers_mastic_runs.sh): stone against stone Hertz-Mindlin with epsd rolling resistance, every contact that
-/// involves the mastic Burger's law (seed 004's Table 1 mid values, macro form), under 20 g so that it settles in
-/// a few thousand steps. Built the same way each
-/// call; `whole` sets World::pair_range()'s whole-range passes for the settling.
+/// involves the mastic Burger's law (Chen, Huang and Shu's Table 1 mid values, macro form), under 20 g so that it
+/// settles in a few thousand steps. Built the same way each call; `whole` sets World::pair_range()'s whole-range passes
+/// for the settling.
 World burgers_mixture(int steps, bool whole = true) {
   detail::set_whole_family_passes(whole);
   World w;

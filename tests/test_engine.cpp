@@ -127,9 +127,9 @@ TEST(Neighbor, CellListsAndWallPairsAreTheSameOnAnyThreadCount) {
 }
 
 TEST(Neighbor, ThreadSlotsKeepTheSerialOrder) {
-  // Two threads, three items: thread 0 has 2, 0, 1 entries, thread 1 has 1, 3, 0. Item 0's slots 0-1 go to thread 0
-  // and slot 2 to thread 1, item 1's slots 3-5 to thread 1, item 2's slot 6 to thread 0 (thread 1 has none there:
-  // its slot would be 7).
+  // Two threads, three items: thread 0 has 2, 0, 1 entries, thread 1 has 1, 3, 0. The first item's slots 0-1 go to
+  // thread 0 and slot 2 to thread 1, the second's slots 3-5 to thread 1, the third's slot 6 to thread 0 (thread 1 has
+  // none there: its slot would be 7).
   std::uint32_t counts[6] = {2, 0, 1, 1, 3, 0}, start[4];
   EXPECT_EQ(thread_slots(counts, 2, 3, start), 7u);
   const std::uint32_t first[6] = {0, 3, 6, 2, 3, 7}, item[4] = {0, 3, 6, 7};

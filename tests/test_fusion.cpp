@@ -1,4 +1,4 @@
-// The Kalman filter and the Shepard spread of the fusion (issue 8), against closed forms.
+// The Kalman filter and the Shepard spread of the fusion, against closed forms.
 #include <gtest/gtest.h>
 
 #include "pavedem/fusion/kalman.hpp"

@@ -1,4 +1,4 @@
-// The gyratory compactor (issue 6): the mould's gyration motion against its definition, and a small specimen run
+// The gyratory compactor: the mould's gyration motion against its definition, and a small specimen run
 // through the command's run loop (files, trends, thread-count independence).
 #include <gtest/gtest.h>
 
@@ -179,7 +179,7 @@ TEST(Gyratory, SmallSpecimenCompactsAndWritesItsFiles) {
   EXPECT_LT(h4, h0);  // the specimen got shorter
   EXPECT_GT(std::stod(g[5][2]), std::stod(g[1][2]));
   for (std::size_t k = 2; k < g.size(); ++k) EXPECT_NEAR(std::stod(g[k][4]), 600.0, 90.0) << "pressure held";
-  // Coarse aggregate only: the seed 004 estimate; %Gmm + air voids = 100.
+  // Coarse aggregate only: Chen, Huang and Shu's estimate; %Gmm + air voids = 100.
   EXPECT_NEAR(std::stod(g[5][2]) + std::stod(g[5][3]), 100.0, 1e-6);
   const std::string summary = slurp(dir / "summary.json");
   EXPECT_NE(summary.find("\"volumetric_method\": \"coarse_estimate\""), std::string::npos);

@@ -1,7 +1,7 @@
 // Hertz-Mindlin with JKR adhesion (contact/hertz_jkr.hpp) against the JKR closed forms: the loading curve F(delta),
 // snap-off at delta_c under displacement control (directly and between two spheres in a World, which needs the
 // law's reach in the neighbour search), pull-off at -(3/2) pi w R* under force control (a sphere pulled off a wall),
-// and the zero-adhesion limit, which is hertz_mindlin. Also the Hertz stiffness limit (seed 002).
+// and the zero-adhesion limit, which is hertz_mindlin. Also the Hertz stiffness limit (Liu et al. 2022).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,7 +16,7 @@ using namespace pavedem::test;
 
 namespace {
 
-constexpr double kE = 5e7, kNu = 0.25, kW = 0.01;  // seed 002: 10 mJ/m^2
+constexpr double kE = 5e7, kNu = 0.25, kW = 0.01;  // Liu et al. 2022: 10 mJ/m^2
 const Material kMat{"mastic", 2500.0, kE, kNu};
 
 HertzMindlinJkrLaw jkr(double w = kW, double e = 1.0, double mu = 0.5) {
@@ -203,7 +203,7 @@ TEST(Jkr, ZeroAdhesionIsHertzMindlin) {
 }
 
 TEST(Jkr, StiffnessLimitCapsTheContactModulus) {
-  // Seed 002: "limit value of Hertzian stiffness" 100 MPa with JKR, 2000 MPa for tools; read as a cap on E*.
+  // Liu et al. 2022: "limit value of Hertzian stiffness" 100 MPa with JKR, 2000 MPa for tools; read as a cap on E*.
   const Material stone{"stone", 2650.0, 5e10, 0.25}, steel{"steel", 7800, 2.1e11, 0.3};
   const auto hm = law_from_toml("model = \"hertz_mindlin\"\nrestitution = 0.5\nfriction = 0.7\nstiffness_limit = 2e9\n",
                                 stone, steel);

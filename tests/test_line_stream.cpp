@@ -1,4 +1,4 @@
-// The line source of `pavedem run --sensor-stream` (issue 8): file, named pipe, TCP on 127.0.0.1 and standard input;
+// The line source of `pavedem run --sensor-stream`: file, named pipe, TCP on 127.0.0.1 and standard input;
 // partial and long lines; a destructor that returns while the writer is silent; specs that are refused.
 // No test relies on a sleep for correctness: orderings that matter go through promises and wait().
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Mix design (issue 6): size classes, sphere draws and volumetrics, against hand calculations and seed 004's Table 2.
+// Mix design: size classes, sphere draws and volumetrics, against hand calculations and Chen, Huang and Shu's Table 2.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,12 +11,13 @@ namespace {
 
 using namespace pavedem;
 
-const std::vector<double> kSeed000Sieves = {19e-3,   12.5e-3, 9.5e-3, 4.75e-3, 2.36e-3,
-                                            1.18e-3, 0.6e-3,  0.3e-3, 0.15e-3, 0.075e-3};
-const std::vector<double> kSeed000Passing = {100, 98, 88, 54, 35, 21, 14, 10, 8, 6.3};
+// Wang et al. 2025, Table 1: the dense-graded asphalt concrete's sieves (m) and percent passing.
+const std::vector<double> kWang2025Sieves = {19e-3,   12.5e-3, 9.5e-3, 4.75e-3, 2.36e-3,
+                                             1.18e-3, 0.6e-3,  0.3e-3, 0.15e-3, 0.075e-3};
+const std::vector<double> kWang2025Passing = {100, 98, 88, 54, 35, 21, 14, 10, 8, 6.3};
 
 TEST(Mix, SieveTableGivesClassesRetainedBetweenSieves) {
-  const auto c = classes_from_sieves(kSeed000Sieves, kSeed000Passing, 2.36e-3);
+  const auto c = classes_from_sieves(kWang2025Sieves, kWang2025Passing, 2.36e-3);
   ASSERT_EQ(c.size(), 10u);                      // 9 intervals and the pan
   EXPECT_NEAR(c[0].mass_fraction, 0.02, 1e-12);  // 12.5-19
   EXPECT_NEAR(c[2].mass_fraction, 0.34, 1e-12);  // 4.75-9.5
@@ -33,7 +34,7 @@ TEST(Mix, SieveTableGivesClassesRetainedBetweenSieves) {
 
 TEST(Mix, ClassStraddlingTheCutoffIsSplitInProportionToSize) {
   // 3 mm lies in 2.36-4.75: (4.75 - 3) / (4.75 - 2.36) of its 19 % stays coarse.
-  const auto c = classes_from_sieves(kSeed000Sieves, kSeed000Passing, 3e-3);
+  const auto c = classes_from_sieves(kWang2025Sieves, kWang2025Passing, 3e-3);
   ASSERT_EQ(c.size(), 11u);
   EXPECT_DOUBLE_EQ(c[3].d_min, 3e-3);
   EXPECT_NEAR(c[3].mass_fraction, 0.19 * 1.75 / 2.39, 1e-12);
@@ -50,13 +51,13 @@ TEST(Mix, BadGradationsAreRefusedWithTheReason) {
     }
     return std::string();
   };
-  std::vector<double> rising = kSeed000Passing;
+  std::vector<double> rising = kWang2025Passing;
   rising[5] = 40;  // 1.18 mm passes more than 2.36 mm
-  EXPECT_NE(msg([&] { classes_from_sieves(kSeed000Sieves, rising, 2.36e-3); }).find("passing rises"),
+  EXPECT_NE(msg([&] { classes_from_sieves(kWang2025Sieves, rising, 2.36e-3); }).find("passing rises"),
             std::string::npos);
-  std::vector<double> top = kSeed000Passing;
+  std::vector<double> top = kWang2025Passing;
   top[0] = 99;
-  EXPECT_NE(msg([&] { classes_from_sieves(kSeed000Sieves, top, 2.36e-3); }).find("must pass 100"), std::string::npos);
+  EXPECT_NE(msg([&] { classes_from_sieves(kWang2025Sieves, top, 2.36e-3); }).find("must pass 100"), std::string::npos);
   EXPECT_NE(msg([&] {
               classes_from_bins({0, 3e-3}, {3e-3, 5e-3}, {27, 10}, 3e-3);
             }).find("sum to 37 %"),
@@ -64,8 +65,8 @@ TEST(Mix, BadGradationsAreRefusedWithTheReason) {
   EXPECT_NE(msg([&] { classes_from_bins({5e-3}, {3e-3}, {100}, 3e-3); }).find("not a size range"), std::string::npos);
 }
 
-TEST(Mix, Seed001BinsSumToOne) {
-  // Seed 001, Table 5: 0-3 27 %, 3-5 10 %, 5-10 19 %, 10-15 15 %, 15-25 26 %, mineral powder (< 0.075) 3 %.
+TEST(Mix, SmartRockStudyBinsSumToOne) {
+  // SmartRock study 2021, Table 5: 0-3 27 %, 3-5 10 %, 5-10 19 %, 10-15 15 %, 15-25 26 %, mineral powder (< 0.075) 3 %.
   const auto c = classes_from_bins({0, 3e-3, 5e-3, 10e-3, 15e-3, 0}, {3e-3, 5e-3, 10e-3, 15e-3, 25e-3, 0.075e-3},
                                    {27, 10, 19, 15, 26, 3}, 3e-3);
   ASSERT_EQ(c.size(), 6u);
@@ -94,9 +95,9 @@ TEST(Mix, DrawnDiametersSpreadTheMassEvenlyOverTheClass) {
   EXPECT_NEAR(cube / n / mean_cube_diameter(a, b), 1.0, 0.01);
 }
 
-MixDesign seed000_mix(FinesMode fines) {
+MixDesign wang2025_mix(FinesMode fines) {
   MixDesign m;
-  m.classes = classes_from_sieves(kSeed000Sieves, kSeed000Passing, 2.36e-3);
+  m.classes = classes_from_sieves(kWang2025Sieves, kWang2025Passing, 2.36e-3);
   m.binder_fraction = 0.058;
   m.gmm = m.gmm_without_absorption();
   m.mass = 0.3;
@@ -106,7 +107,7 @@ MixDesign seed000_mix(FinesMode fines) {
 }
 
 TEST(Mix, SpecimenVolumesFollowTheMixDesign) {
-  const MixDesign m = seed000_mix(FinesMode::Mastic);
+  const MixDesign m = wang2025_mix(FinesMode::Mastic);
   Rng rng(3);
   const SpecimenSpheres s = draw_specimen(m, rng);
   // Coarse spheres: the volume of the aggregate coarser than 2.36 mm (65 % of the aggregate), within one stone.
@@ -132,7 +133,7 @@ TEST(Mix, SpecimenVolumesFollowTheMixDesign) {
 }
 
 TEST(Mix, GmmWithoutAbsorption) {
-  const MixDesign m = seed000_mix(FinesMode::Mastic);
+  const MixDesign m = wang2025_mix(FinesMode::Mastic);
   EXPECT_NEAR(m.gmm, 100.0 / (94.2 / 2.65 + 5.8 / 1.03), 1e-12);
 }
 
@@ -143,10 +144,10 @@ TEST(Mix, MassHeightVolumetrics) {
   EXPECT_NEAR(v.gmm_percent + v.air_voids_percent, 100.0, 1e-12);
 }
 
-TEST(Mix, CoarseEstimateReproducesSeed004Table2) {
-  // Seed 004, Table 2: coarse packing (volume %) of its five gradations and the fine and binder volumes it derived.
-  // Their 2.36 mm passing (ASTM D3515 19 mm upper 49, mid 36, lower 23; SMA 20; Superpave 26, see
-  // examples/seed004_*.toml) and 5.1 % binder (Gsb 2.65, Gb 1.03) give the fine and binder columns back.
+TEST(Mix, CoarseEstimateReproducesChenHuangShuTable2) {
+  // Chen, Huang and Shu, Table 2: coarse packing (volume %) of its five gradations and the fine and binder volumes it
+  // derived. Their 2.36 mm passing (ASTM D3515 19 mm upper 49, mid 36, lower 23; SMA 20; Superpave 26, see
+  // examples/chen_huang_shu_*.toml) and 5.1 % binder (Gsb 2.65, Gb 1.03) give the fine and binder columns back.
   struct Row {
     double passing, coarse, fine, binder, voids;
   };
@@ -172,7 +173,7 @@ TEST(Mix, CoarseEstimateReproducesSeed004Table2) {
 }
 
 TEST(Mix, CoarseEstimateLimitIsWhereTheEstimateReadsOneHundred) {
-  // Seed 004's ASTM upper limit (49 % passing 2.36 mm, 5.1 % binder): fines and binder are
+  // Chen, Huang and Shu's ASTM upper limit (49 % passing 2.36 mm, 5.1 % binder): fines and binder are
   // 0.49 / 0.51 + (0.051 / 0.949 / 0.51) (2.65 / 1.03) = 1.2319 of the coarse volume, so the estimate reads 100 %Gmm
   // at a coarse packing of 1 / 2.2319 = 44.8 %: far below its Table 2 packing of 69 %, hence "air voids" of -54 %.
   MixDesign m;

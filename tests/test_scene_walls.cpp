@@ -1,4 +1,4 @@
-// Spheres on the wrong side of a wall are refused before the run starts (issue 4), naming the table and its line.
+// Spheres on the wrong side of a wall are refused before the run starts, naming the table and its line.
 #include <gtest/gtest.h>
 
 #include <algorithm>

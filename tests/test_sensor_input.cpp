@@ -1,4 +1,4 @@
-// Sensor data in (issue 8): the row parser shared by files and live streams, seed 001 eq. 1 voltage-to-stress
+// Sensor data in: the row parser shared by files and live streams, the SmartRock study 2021's eq. 1 voltage-to-stress
 // calibration, the Butterworth low-pass (causal and zero-phase) and the measurement-noise estimate for the Kalman R.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -35,7 +35,8 @@ std::string error_of(const std::function<void()>& f) {
 
 bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
-/// Seed 001 Table 1, sensor R1 and R2, with a gauge area of 1e-4 m^2 and a default temperature of 25 degC.
+/// The SmartRock study 2021's Table 1, sensor R1 and R2, with a gauge area of 1e-4 m^2 and a default temperature of
+/// 25 degC.
 const char* kCal =
     "area_m2 = 1e-4\n"
     "default_temperature_c = 25.0\n"
@@ -178,7 +179,7 @@ TEST(SensorRowParser, VoltagesNeedACalibrationAndATemperature) {
 }
 
 // ---------------------------------------------------------------------------------------------------------------
-// Stress calibration, seed 001 eq. 1
+// Stress calibration, the SmartRock study 2021's eq. 1
 
 TEST(SensorStress, VoltageConversionMatchesAHandComputationWithTable1) {
   const StressCalibration cal = StressCalibration::load(write_temp("cal.toml", kCal));
@@ -200,7 +201,7 @@ TEST(SensorStress, VoltageConversionMatchesAHandComputationWithTable1) {
 
 TEST(SensorStress, ShippedTable1FileLoads) {
   const StressCalibration cal =
-      StressCalibration::load(std::string(PAVEDEM_SOURCE_DIR) + "/examples/sensors/smartrock_seed001_table1.toml");
+      StressCalibration::load(std::string(PAVEDEM_SOURCE_DIR) + "/examples/sensors/smartrock2021_table1.toml");
   ASSERT_EQ(cal.sensors.size(), 3u);
   const SensorGauge& r3 = cal.sensors.at("R3");
   EXPECT_DOUBLE_EQ(r3.axis[0].a, -0.05348);
@@ -209,7 +210,7 @@ TEST(SensorStress, ShippedTable1FileLoads) {
   EXPECT_DOUBLE_EQ(r3.axis[2].u0, 2.0);
   EXPECT_DOUBLE_EQ(cal.sensors.at("R2").axis[0].c, 0.04185);
   EXPECT_DOUBLE_EQ(cal.sensors.at("R1").axis[1].u0, 2.3);
-  EXPECT_DOUBLE_EQ(r3.area_m2, 1.0);  // the placeholder: seed 001 gives no area
+  EXPECT_DOUBLE_EQ(r3.area_m2, 1.0);  // the placeholder: the SmartRock study 2021 gives no area
   ASSERT_TRUE(cal.default_temperature_c);
 }
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Checkpoints, resume, signals and unstable runs of the pavedem command (issue 4).
+"""Checkpoints, resume, signals and unstable runs of the pavedem command.
 
 Run by CTest with Debian's /usr/bin/python3. Environment: PAVEDEM = the built binary. Ends with "N passed, M failed".
 """

@@ -220,12 +220,13 @@ def test_docs_example_scene_is_valid():
 
 
 def test_every_example_scene_is_valid():
-    # Issue 6: seeds 000, 001 and 004 (its five gradations) reproducible from example files; every scene under
+    # The papers' specimens (Wang et al. 2025, the SmartRock study 2021, Chen, Huang and Shu's five gradations) are
+    # reproducible from example files; every scene under
     # examples/ (not its sensors/ folder of lab records and calibrations) must pass `pavedem check`, specimen built.
     folder = os.path.join(SOURCE_DIR, "examples")
     scenes = sorted(f for f in os.listdir(folder) if f.endswith(".toml"))
-    for name in ["default.toml", "seed000_ac.toml", "seed001_ac20c.toml"] + [
-            f"seed004_{g}.toml" for g in ("upper", "mid", "lower", "sma", "superpave")]:
+    for name in ["default.toml", "wang2025_ac.toml", "smartrock2021_ac20c.toml"] + [
+            f"chen_huang_shu_{g}.toml" for g in ("upper", "mid", "lower", "sma", "superpave")]:
         expect(name in scenes, f"examples/{name} missing: {scenes}")
     for name in scenes:
         res = pavedem("check", os.path.join(folder, name))

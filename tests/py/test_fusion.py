@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Sensor fusion through the pavedem command (issue 8): a twin experiment at small size (a "truth" run with rolling
+"""Sensor fusion through the pavedem command: a twin experiment at small size (a "truth" run with rolling
 resistance writes its sensor rotations, noise is added by `pavedem make-lab-file`, a model without rolling resistance
 runs without and with fusion of that file), fusion.csv and tracked.csv, the same fusion from a live stream (standard
 input, a named pipe, TCP on 127.0.0.1) with malformed and out-of-order rows, a stream that closes early, bad

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The gyratory compactor through the pavedem command (issue 6): the built-in default, the files of a gyratory run,
+"""The gyratory compactor through the pavedem command: the built-in default, the files of a gyratory run,
 a run stopped by a signal and resumed (bit-identical to one left alone), bad mix input.
 
 Run by CTest with Debian's /usr/bin/python3 (numpy, python3-vtk9). Environment: PAVEDEM = the built binary. Ends with

@@ -49,7 +49,7 @@ struct SensorGauge {
 };
 
 /// Voltage-to-stress calibration of SmartRock sensors (the SmartRock study 2021, eq. 1), by sensor name. Loaded
-/// from a TOML file (docs/analysis.md; examples/sensors/smartrock_seed001_table1.toml holds that study's Table 1).
+/// from a TOML file (docs/analysis.md; examples/sensors/smartrock2021_table1.toml holds that study's Table 1).
 struct StressCalibration {
   std::map<std::string, SensorGauge> sensors;
   std::optional<double> default_temperature_c;  ///< used when a record has no temperature_c column

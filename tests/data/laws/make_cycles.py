@@ -105,7 +105,7 @@ def jkr_force(d, w):
 
 
 def jkr_cycle():
-    w = 0.01  # seed 002: 10 mJ/m^2
+    w = 0.01  # Liu et al. 2022: 10 mJ/m^2
     dc = -0.75 * (math.pi**2 * w**2 * R_EFF / E_EFF**2) ** (1.0 / 3.0)
     n = 800
     dmax = 5.0e-7
