@@ -1,7 +1,7 @@
 // Study: the single-contact and small-system physics against closed forms, over wider sweeps than the test suite
 // runs (docs/validation.md, "Closed forms, swept"): writes CSV tables that studies/impact_energy_packing.py turns
 // into figures. Run by studies/impact_energy_packing.sh (not part of the CI suite, which runs shorter versions of
-// each check with the same scene helpers, tests/util.hpp and tests/packing_util.hpp).
+// each check on the same scenes: tests/impact_util.hpp and tests/packing_util.hpp).
 //   impact_energy_packing OUT_DIR [--quick]
 #include <omp.h>
 
@@ -11,6 +11,7 @@
 #include <fstream>
 #include <string>
 
+#include "impact_util.hpp"
 #include "packing_util.hpp"
 
 using namespace pavedem;
@@ -26,13 +27,8 @@ std::ofstream open_csv(const std::string& dir, const std::string& name, const st
 
 // Chung & Ooi test 1: force-overlap curve of two glass spheres at +-10 m/s against Hertz.
 void impact_curve(const std::string& dir) {
-  const double R = 0.01, E = 4.8e10, nu = 0.2, rho = 2800, v = 10.0;
-  World w;
-  w.settings.gravity = Vec3::Zero();
-  add_material(w, "glass", rho, E, nu);
-  hertz_everywhere(w, 1.0, 0.0);
-  w.particles.add_sphere(Vec3(-R - 1e-6, 0, 0), R, rho, 0, Vec3(v, 0, 0));
-  w.particles.add_sphere(Vec3(R + 1e-6, 0, 0), R, rho, 0, Vec3(-v, 0, 0));
+  const double R = kGlassR, v = 10.0;
+  World w = glass_spheres_head_on(v);
   const double es = effective_youngs(w.materials[0], w.materials[0]);
   w.initialize(2e-8);
   auto f = open_csv(dir, "impact_curve.csv", "time,overlap,force,hertz_force");
@@ -49,21 +45,12 @@ void impact_curve(const std::string& dir) {
   }
 }
 
+// Chung & Ooi test 2: the measured restitution of a glass sphere dropped on a wall at 1 m/s.
 double restitution(bool hertz, double e, RestitutionModel model) {
-  const double R = 0.01, rho = 2800, kn = 1e8, v = 1.0;
-  World w;
-  w.settings.gravity = Vec3::Zero();
-  add_material(w, "glass", rho, 4.8e10, 0.2);
-  w.interactions.resize(1);
-  if (hertz)
-    w.interactions.set(0, 0, std::make_unique<HertzMindlinLaw>(w.materials[0], w.materials[0], e, 0.0, model));
-  else
-    w.interactions.set(0, 0, std::make_unique<LinearLaw>(LinearLaw::Params{kn, 2.0 / 7.0 * kn, e, 0.0, model}));
-  w.particles.add_sphere(Vec3(0, 0, R + 1e-6), R, rho, 0, Vec3(0, 0, -v));
-  w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
+  const double kn = 1e8, v = 1.0;
+  World w = glass_restitution_drop(hertz, e, model, kn, v);
   w.initialize(5e-8);
-  while (w.time() < 0.05 && !(w.particles.x[0].z() > R + 1e-5 && w.particles.v[0].z() > 0)) w.step();
-  return w.particles.v[0].z() / v;
+  return rebound_ratio(w, v, 0.05);
 }
 
 void restitution_sweep(const std::string& dir) {
@@ -76,26 +63,16 @@ void restitution_sweep(const std::string& dir) {
 
 // Chung & Ooi test 3: oblique impact of an alumina sphere on a plane, angles 1 .. 85 deg.
 void oblique_sweep(const std::string& dir) {
-  const double R = 2.55e-3, E = 3.8e11, nu = 0.23, rho = 4000, mu = 0.092, V = 3.9;
+  const double mu = kAluminaMu;
   auto f = open_csv(dir, "oblique.csv", "angle_deg,vt_ratio,spin,rigid_vt_ratio,rigid_spin");
   for (double a = 1.0; a <= 85.0; a += (a < 20 ? 1.0 : 5.0)) {
-    World w;
-    w.settings.gravity = Vec3::Zero();
-    add_material(w, "alumina", rho, E, nu);
-    hertz_everywhere(w, 1.0, mu);
+    const Oblique o = oblique_impact(a);
     const double th = a * kPi / 180.0;
-    const Vec3 v(V * std::sin(th), 0, -V * std::cos(th));
-    w.particles.add_sphere(Vec3(0, 0, R + 1e-7), R, rho, 0, v);
-    w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
-    w.initialize(2e-9);
-    while (w.time() < 1e-4 && !(w.particles.v[0].z() > 0 && w.wall_contacts().active[0] == 0 && w.time() > 1e-6))
-      w.step();
     // Rigid-body theory with Coulomb friction (e = 1): sliding throughout above tan = 7 mu, else ends rolling.
     const double tn = std::tan(th), lim = 3.5 * mu * 2.0;
     const double rv = tn > lim ? 1.0 - 2.0 * mu / tn : 5.0 / 7.0;
     const double rs = tn > lim ? 5.0 * mu / tn : 5.0 / 7.0;
-    f << fmt::format("{:.1f},{:.5f},{:.5f},{:.5f},{:.5f}\n", a, w.particles.v[0].x() / v.x(),
-                     w.particles.omega[0].y() * R / v.x(), rv, rs);
+    f << fmt::format("{:.1f},{:.5f},{:.5f},{:.5f},{:.5f}\n", a, o.vt_ratio, o.spin, rv, rs);
   }
 }
 
@@ -114,32 +91,11 @@ void packing_sweep(const std::string& dir, bool quick) {
     }
 }
 
-World bouncing_box() {
-  World w;
-  const double R = 0.002, rho = 2500, L = 0.03;
-  add_material(w, "m", rho, 5e7, 0.25);
-  hertz_everywhere(w, 1.0, 0.0);
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ()));
-  w.walls.push_back(plane(Vec3(0, 0, L), -Vec3::UnitZ()));
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX()));
-  w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX()));
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY()));
-  w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY()));
-  Rng rng(7);
-  for (int a = 0; a < 5; ++a)
-    for (int b = 0; b < 5; ++b)
-      for (int c = 0; c < 5; ++c)
-        w.particles.add_sphere(Vec3(0.003 + 0.006 * a, 0.003 + 0.006 * b, 0.003 + 0.006 * c), R, rho, 0,
-                               Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)));
-  return w;
-}
-
 void energy_trace(const std::string& dir) {
-  const double R = 0.002;
   auto f = open_csv(dir, "energy.csv", "dt_over_rayleigh,time,kinetic,potential,elastic,total");
   for (double frac : {0.05, 0.1, 0.2}) {
     World x = bouncing_box();
-    x.initialize(frac * rayleigh_time(x.materials[0], R));
+    x.initialize(frac * rayleigh_time(x.materials[0], x.particles.radius[0]));
     while (x.time() < 1.0) {
       x.step();
       if (x.steps() % 200 == 0) {

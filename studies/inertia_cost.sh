@@ -12,11 +12,8 @@
 #   [VARIANTS="S1 S4 S16 S64 U32"] bash studies/inertia_cost.sh [SEED ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=runs/inertia_cost
-mkdir -p "$out"
-seeds=("$@")
-((${#seeds[@]})) || seeds=(2025 1 2 3 4)
-jobs=()
+source studies/lib/specimen_runs.sh
+specimen_runs runs/inertia_cost 2025 1 2 3 4 -- "$@"
 for s in "${seeds[@]}"; do
   for v in ${VARIANTS:-S1 S4 S16 S64 U32}; do
     case $v in
@@ -32,9 +29,7 @@ done
 run() {  # dir|sets|seed
   IFS='|' read -r d sets s <<<"$1"
   # shellcheck disable=SC2086
-  ./build/pavedem run --out "$d" $sets --set simulation.seed="$s" --threads 1 \
-    >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
+  pavedem_run "$d" $sets --set simulation.seed="$s"
 }
-source studies/lib/two_at_a_time.sh
 two_at_a_time run ${jobs[@]+"${jobs[@]}"}
 /usr/bin/python3 studies/inertia_cost.py "$out"

@@ -12,21 +12,16 @@
 #   bash studies/replicate_specimens.sh [SEED ...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-out=runs/replicates
-mkdir -p "$out"
-seeds=("$@")
-((${#seeds[@]})) || seeds=(2025 1 2 3 4)
-jobs=()
+source studies/lib/specimen_runs.sh
+specimen_runs runs/replicates 2025 1 2 3 4 -- "$@"
 for s in "${seeds[@]}"; do
   for k in default depth; do [ -f "$out/${k}_s$s/summary.json" ] || jobs+=("$k|$s"); done
 done
 run() {  # kind|seed
   IFS='|' read -r k s <<<"$1"
-  local d=$out/${k}_s$s scene=()
+  local scene=()
   [ "$k" = depth ] && scene=(studies/scenes/depth_sensors.toml)
-  ./build/pavedem run ${scene[@]+"${scene[@]}"} --out "$d" --set simulation.seed="$s" --set gyratory.gyrations=20 \
-    --threads 1 >"$d.log" 2>&1 || echo "$d stopped: see $d.log" >&2
+  pavedem_run "$out/${k}_s$s" ${scene[@]+"${scene[@]}"} --set simulation.seed="$s" --set gyratory.gyrations=20
 }
-source studies/lib/two_at_a_time.sh
 two_at_a_time run ${jobs[@]+"${jobs[@]}"}
 /usr/bin/python3 studies/replicate_specimens.py "$out"

@@ -1,8 +1,8 @@
-// Chung & Ooi (2011) particle-impact benchmarks (Granular Matter 13:643) against the Hertz closed forms of
-// shared/reference/physics.md, and restitution across e = 0.2 .. 1.0.
+// Chung & Ooi (2011) particle-impact benchmarks (Granular Matter 13:643) against the Hertz closed forms of the largest
+// overlap, force and contact time (hertz_closed_form), and restitution across e = 0.2 .. 1.0.
 #include <gtest/gtest.h>
 
-#include "util.hpp"
+#include "impact_util.hpp"
 
 using namespace pavedem;
 using namespace pavedem::test;
@@ -43,21 +43,16 @@ Hertz hertz_closed_form(double m_eff, double r_eff, double e_eff, double v) {
           2.868 * std::pow(m_eff * m_eff / (r_eff * e_eff * e_eff * v), 0.2)};
 }
 
-// Glass, Chung & Ooi test 1.
-constexpr double kR = 0.01, kE = 4.8e10, kNu = 0.2, kRho = 2800.0, kV = 10.0;
+// Chung & Ooi test 1: the glass (impact_util.hpp) at 10 m/s.
+constexpr double kR = kGlassR, kRho = kGlassRho, kV = 10.0;
 
 }  // namespace
 
 TEST(ChungOoi, Test1_TwoEqualSpheresHeadOn) {
-  World w;
-  w.settings.gravity = Vec3::Zero();
-  add_material(w, "glass", kRho, kE, kNu);
-  hertz_everywhere(w, 1.0, 0.0);
-  w.particles.add_sphere(Vec3(-kR - 1e-6, 0, 0), kR, kRho, 0, Vec3(kV, 0, 0));
-  w.particles.add_sphere(Vec3(kR + 1e-6, 0, 0), kR, kRho, 0, Vec3(-kV, 0, 0));
+  World w = glass_spheres_head_on(kV);
   const double m = sphere_mass(kRho, kR);
   const Hertz h = hertz_closed_form(m / 2, kR / 2, effective_youngs(w.materials[0], w.materials[0]), 2 * kV);
-  // Published figures (physics.md): delta_max ~ 274 um, F_max ~ 10.7 kN, t_c ~ 40 us.
+  // Published figures (Chung & Ooi 2011, test 1): delta_max ~ 274 um, F_max ~ 10.7 kN, t_c ~ 40 us.
   EXPECT_NEAR(h.delta, 274e-6, 2e-6);
   EXPECT_NEAR(h.force, 10.7e3, 0.1e3);
   EXPECT_NEAR(h.time, 40e-6, 1e-6);
@@ -72,12 +67,8 @@ TEST(ChungOoi, Test1_TwoEqualSpheresHeadOn) {
 }
 
 TEST(ChungOoi, Test1_SphereOnWall) {
-  World w;
-  w.settings.gravity = Vec3::Zero();
-  add_material(w, "glass", kRho, kE, kNu);
+  World w = glass_sphere_onto_floor(kV);
   hertz_everywhere(w, 1.0, 0.0);
-  w.particles.add_sphere(Vec3(0, 0, kR + 1e-6), kR, kRho, 0, Vec3(0, 0, -kV));
-  w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
   const double m = sphere_mass(kRho, kR);
   const Hertz h = hertz_closed_form(m, kR, effective_youngs(w.materials[0], w.materials[0]), kV);
   w.initialize(h.time / 2000.0);
@@ -92,23 +83,13 @@ TEST(ChungOoi, Test1_SphereOnWall) {
 
 // Measured coefficient of restitution of a sphere striking a wall, for a law and a target e.
 static double restitution_on_wall(bool hertz, double e, double v, RestitutionModel model = RestitutionModel::Exact) {
-  World w;
-  w.settings.gravity = Vec3::Zero();
-  add_material(w, "glass", kRho, kE, kNu);
   const double m = sphere_mass(kRho, kR);
   const double kn = 1e8;
-  w.interactions.resize(1);
-  if (hertz)
-    w.interactions.set(0, 0, std::make_unique<HertzMindlinLaw>(w.materials[0], w.materials[0], e, 0.0, model));
-  else
-    w.interactions.set(0, 0, std::make_unique<LinearLaw>(LinearLaw::Params{kn, 2.0 / 7.0 * kn, e, 0.0, model}));
-  w.particles.add_sphere(Vec3(0, 0, kR + 1e-6), kR, kRho, 0, Vec3(0, 0, -v));
-  w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
+  World w = glass_restitution_drop(hertz, e, model, kn, v);
   const double tc = hertz ? hertz_closed_form(m, kR, effective_youngs(w.materials[0], w.materials[0]), v).time
                           : kPi * std::sqrt(m / kn);
   w.initialize(tc / 2000.0);
-  while (w.time() < 50 * tc && !(w.particles.x[0].z() > kR + 1e-5 && w.particles.v[0].z() > 0)) w.step();
-  return w.particles.v[0].z() / v;
+  return rebound_ratio(w, v, 50 * tc);
 }
 
 // Chung & Ooi test 2: restitution is what was asked, across e = 0.2 .. 1.0, for both laws, at any impact speed.

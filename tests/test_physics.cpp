@@ -1,35 +1,16 @@
 // Closed-form checks of sliding, rolling and oblique impact; energy conservation of an elastic system.
 #include <gtest/gtest.h>
 
-#include "util.hpp"
+#include "impact_util.hpp"
 
 using namespace pavedem;
 using namespace pavedem::test;
 
 namespace {
 
-// Chung & Ooi test 3: alumina sphere on an alumina plane, elastic, frictional.
-constexpr double kR = 2.55e-3, kE = 3.8e11, kNu = 0.23, kRho = 4000.0, kMu = 0.092, kSpeed = 3.9;
-
-struct Oblique {
-  double vt_ratio;  // rebound tangential velocity of the centre / incident
-  double spin;      // omega R / incident tangential speed
-};
-
-Oblique oblique_impact(double angle_deg, double e = 1.0) {
-  World w;
-  w.settings.gravity = Vec3::Zero();
-  add_material(w, "alumina", kRho, kE, kNu);
-  hertz_everywhere(w, e, kMu);
-  const double th = angle_deg * kPi / 180.0;
-  const Vec3 v(kSpeed * std::sin(th), 0, -kSpeed * std::cos(th));
-  w.particles.add_sphere(Vec3(0, 0, kR + 1e-7), kR, kRho, 0, v);
-  w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
-  w.initialize(2e-9);
-  while (w.time() < 1e-4 && !(w.particles.v[0].z() > 0 && w.wall_contacts().active[0] == 0 && w.time() > 1e-6))
-    w.step();
-  return {w.particles.v[0].x() / v.x(), w.particles.omega[0].y() * kR / v.x()};
-}
+// Chung & Ooi test 3 (oblique_impact, impact_util.hpp): an alumina sphere on an alumina plane, elastic, frictional.
+constexpr double kR = kAluminaR, kE = kAluminaE, kNu = kAluminaNu, kRho = kAluminaRho, kMu = kAluminaMu;
+constexpr double kSpeed = kAluminaSpeed;
 
 }  // namespace
 
@@ -173,24 +154,8 @@ TEST(Rolling, SlidingBallReachesRollingAtFiveSeventhsOfItsSpeed) {
 TEST(Energy, ElasticFrictionlessSystemConservesEnergy) {
   // 125 spheres bouncing in a closed box under gravity, e = 1, mu = 0: kinetic + gravitational + elastic energy
   // stays constant (velocity Verlet, dt = 0.05 Rayleigh time) to better than 0.1 %.
-  World w;
-  const double R = 0.002, rho = 2500;
-  add_material(w, "m", rho, 5e7, 0.25);
-  hertz_everywhere(w, 1.0, 0.0);
-  const double L = 0.03;
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitZ()));
-  w.walls.push_back(plane(Vec3(0, 0, L), -Vec3::UnitZ()));
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitX()));
-  w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX()));
-  w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY()));
-  w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY()));
-  Rng rng(7);
-  for (int a = 0; a < 5; ++a)
-    for (int b = 0; b < 5; ++b)
-      for (int c = 0; c < 5; ++c)
-        w.particles.add_sphere(Vec3(0.003 + 0.006 * a, 0.003 + 0.006 * b, 0.003 + 0.006 * c), R, rho, 0,
-                               Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)));
-  w.initialize(0.05 * rayleigh_time(w.materials[0], R));
+  World w = bouncing_box();
+  w.initialize(0.05 * rayleigh_time(w.materials[0], w.particles.radius[0]));
   auto total = [&] {
     const Energy e = w.energy();
     return e.kinetic + e.rotational + e.potential + e.elastic;
