@@ -245,6 +245,23 @@ TEST_F(BadInputs, ScenesAreRefusedWithTheirStatedErrors) {
   }
 }
 
+// One problem is reported once: where a key's value is wrong, or a table is not a table, or two exclusive sets of
+// keys are given, the reader says so and does not also report the keys that this makes "missing". These files state
+// every error they must produce, no more.
+TEST_F(BadInputs, ScenesWhoseStatedErrorsAreAllTheirErrors) {
+  for (const char* name :
+       {"simulation_array_of_tables.toml", "wall_and_motion_inf.toml", "burgers_micro_and_macro.toml"}) {
+    const fs::path p = kCorpus / name;
+    const std::string file = p.string();
+    const std::string msg = refuse(name, file);
+    std::size_t errors = 0;
+    std::istringstream lines(msg);
+    for (std::string line; std::getline(lines, line);)
+      if (line.find(file + ":") != std::string::npos) ++errors;
+    EXPECT_EQ(errors, expectations_of(p).size()) << name << ":\n" << msg;
+  }
+}
+
 TEST_F(BadInputs, SphereFilesAreRefusedWithTheirStatedErrors) {
   for (const fs::path& p : corpus(".xyz")) {
     const auto expected = expectations_of(p);

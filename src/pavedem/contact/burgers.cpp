@@ -62,6 +62,8 @@ std::unique_ptr<ContactLaw> make_burgers(config::Section& s, const Material&, co
     if (!first_micro) {
       s.error("", "missing the Burger's parameters: " + both);
       for (const char* k : kBurgersMicro) s.touch(k);
+    } else if (first_macro) {
+      for (const char* k : kBurgersMicro) s.touch(k);  // both kinds given: that alone is reported, above
     } else {
       p.normal = {s.required_number("kn_kelvin", pos), s.required_number("cn_kelvin", pos),
                   s.required_number("kn_maxwell", pos), s.required_number("cn_maxwell", pos)};

@@ -89,11 +89,16 @@ void apply_override(toml::table& root, const std::string& spec) {
     if (auto b = name.find('['); b != std::string::npos) {
       const auto e = name.find(']', b);
       if (e == std::string::npos) throw InputError(fmt::format("--set '{}': unclosed '[' in the key", spec));
+      const std::string digits = name.substr(b + 1, e - b - 1);
+      // A whole number from 0 (std::stoul alone would take "-1" as the largest index).
+      const bool whole = !digits.empty() && digits.find_first_not_of("0123456789") == std::string::npos;
       try {
-        index = std::stoul(name.substr(b + 1, e - b - 1));
+        if (whole) index = std::stoul(digits);
       } catch (...) {
-        throw InputError(fmt::format("--set '{}': '{}' is not an index", spec, name.substr(b + 1, e - b - 1)));
       }
+      if (!index)
+        throw InputError(
+            fmt::format("--set '{}': '{}' is not an index (0, 1, 2, ... counting from the first)", spec, digits));
       name = name.substr(0, b);
     }
     const bool last = s + 1 == segs.size();

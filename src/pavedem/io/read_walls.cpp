@@ -40,7 +40,8 @@ void read_motion(Section& m, Wall& wall) {
     auto w = m.number("angular_velocity");
     auto rpm = m.number("rpm");
     if (w && rpm) m.error("rpm", "give angular_velocity (rad/s) or rpm, not both");
-    if (!w && !rpm) m.error("angular_velocity", "missing; expected rad/s (or give rpm)");
+    if (!w && !rpm && !m.has("angular_velocity") && !m.has("rpm"))
+      m.error("angular_velocity", "missing; expected rad/s (or give rpm)");
     c.angular_velocity = w ? *w : (rpm ? *rpm * 2.0 * kPi / 60.0 : 0.0);
   } else if (*type == "gyration" || *type == "follow") {
     c.kind = *type == "gyration" ? MotionComponent::Kind::Gyration : MotionComponent::Kind::Follow;
@@ -50,7 +51,8 @@ void read_motion(Section& m, Wall& wall) {
     auto w = m.number("angular_velocity");
     auto rpm = m.number("rpm");
     if (w && rpm) m.error("rpm", "give angular_velocity (rad/s) or rpm, not both");
-    if (!w && !rpm) m.error("angular_velocity", "missing; expected the precession rate in rad/s (or give rpm)");
+    if (!w && !rpm && !m.has("angular_velocity") && !m.has("rpm"))
+      m.error("angular_velocity", "missing; expected the precession rate in rad/s (or give rpm)");
     c.angular_velocity = w ? *w : (rpm ? *rpm * 2.0 * kPi / 60.0 : 0.0);
     c.phase = m.number("phase", 0.0);
     c.ramp = m.number("ramp", 0.0, Range::non_negative());

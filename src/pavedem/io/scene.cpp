@@ -82,7 +82,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     Section s = sec ? *sec : Section(nullptr, "simulation", diag, 1);
     if (!sec && !top.has("simulation") && !scenario_table)
       diag.error(1, "simulation", "missing [simulation] table (duration is required)");
-    if (scenario_table && !s.has("duration"))
+    const bool not_a_table = !sec && top.has("simulation");  // reported by sub(): nothing in it can be read
+    if ((scenario_table && !s.has("duration")) || not_a_table)
       scene.duration = std::numeric_limits<double>::quiet_NaN();  // from the scenario's settings, below
     else
       scene.duration = s.required_number("duration", Range::positive());
