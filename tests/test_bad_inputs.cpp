@@ -157,20 +157,13 @@ bool reports(const std::string& msg, const std::string& prefix, const std::strin
 
 class BadInputs : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / fmt::format("pavedem_bad_{}_{}", ::getpid(), info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = pavedem::test::fresh_test_folder("pavedem_bad"); }
   void TearDown() override {
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
   std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    std::ofstream(p, std::ios::binary) << text;
-    return p.string();
+    return pavedem::test::write_file(dir_, name, text);
   }
 
   /// Loads `scene` (with `overrides`) and returns the InputError's message; any other outcome fails the test

@@ -56,23 +56,14 @@ int line_of(const std::string& text, const std::string& needle, int occurrence =
 
 class SceneTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           fmt::format("pavedem_scene_{}_{}_{}", ::getpid(), info->test_suite_name(), info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
+  void SetUp() override { dir_ = pavedem::test::fresh_test_folder("pavedem_scene"); }
   void TearDown() override {
     std::error_code ec;
     fs::remove_all(dir_, ec);
   }
 
   std::string write(const std::string& name, const std::string& text) {
-    const fs::path p = dir_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p) << text;
-    return p.string();
+    return pavedem::test::write_file(dir_, name, text);
   }
   Scene load(const std::string& text, const std::vector<std::string>& overrides = {}) {
     path_ = write("scene.toml", text);

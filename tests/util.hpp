@@ -3,9 +3,11 @@
 
 #include <gtest/gtest.h>
 #include <omp.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -77,6 +79,25 @@ inline void linear_everywhere(World& w, double kn, double kt, double e, double m
     for (int b = a; b < n; ++b) w.interactions.set(a, b, std::make_unique<LinearLaw>(LinearLaw::Params{kn, kt, e, mu}));
 }
 
+/// A fresh, empty folder for the running test: PREFIX_PID_SUITE_TEST under the temporary folder.
+inline std::filesystem::path fresh_test_folder(const std::string& prefix) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      (prefix + "_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// Writes `text` byte for byte into dir/name (making its folders); the path.
+inline std::string write_file(const std::filesystem::path& dir, const std::string& name, const std::string& text) {
+  const std::filesystem::path p = dir / name;
+  std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+  return p.string();
+}
+
 inline Wall plane(const Vec3& point, const Vec3& normal, int material = 0) {
   Wall w;
   w.shape = WallShape::Plane;
@@ -93,6 +114,29 @@ inline void open_box(World& w, double L, int material = 0) {
   w.walls.push_back(plane(Vec3(L, 0, 0), -Vec3::UnitX(), material));
   w.walls.push_back(plane(Vec3(0, 0, 0), Vec3::UnitY(), material));
   w.walls.push_back(plane(Vec3(0, L, 0), -Vec3::UnitY(), material));
+}
+
+/// A floor at z = 0, a mould (an outer cylinder about the z axis) of `radius` and `height`, and a lid: a disc of
+/// radius 0.02 m facing down at `lid_z`, pressed by a servo towards `force` N at up to `max_velocity` m/s.
+inline void servo_mould(World& w, double radius, double height, double lid_z, double force, double max_velocity) {
+  w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ()));
+  Wall mould;
+  mould.shape = WallShape::Cylinder;
+  mould.radius = radius;
+  mould.height = height;
+  w.walls.push_back(mould);
+  Wall lid;
+  lid.shape = WallShape::Disc;
+  lid.point0 = lid.point = Vec3(0, 0, lid_z);
+  lid.axis0 = lid.axis = -Vec3::UnitZ();
+  lid.radius = 0.02;
+  MotionComponent servo;
+  servo.kind = MotionComponent::Kind::Servo;
+  servo.direction = -Vec3::UnitZ();
+  servo.target_force = force;
+  servo.max_velocity = max_velocity;
+  lid.motion.components.push_back(servo);
+  w.walls.push_back(lid);
 }
 
 /// Up to n non-overlapping spheres with radii uniform in [rmin, rmax] placed at random in `region` (random_fill

@@ -2,10 +2,11 @@
 check; one line per check, then "N passed, M failed"; the exit status is non-zero when any failed. The temporary
 folder is removed when all passed and kept (and named) otherwise. The one reader of the scene fixtures of
 tests/data/scenes/ (scene_text, scene_path). And the signal tests' way of stopping a run at a known point
-(stop_when, signal_at)."""
+(stop_when, signal_at). How a test runs the binary (pavedem, run_once)."""
 import os
 import shutil
 import signal
+import subprocess
 import sys
 import time
 import traceback
@@ -75,6 +76,42 @@ def signal_at(p, *signals):
     for sig in signals:
         os.kill(p.pid, sig)
     os.kill(p.pid, signal.SIGCONT)
+
+
+def pavedem(*args, threads="1", timeout=600, **kw):
+    """Runs the binary named by $PAVEDEM with ARGS on THREADS OpenMP threads (passive waits); the finished process
+    (text output captured)."""
+    env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_WAIT_POLICY="passive")
+    return subprocess.run([os.environ.get("PAVEDEM", ""), *args], capture_output=True, text=True, env=env,
+                          timeout=timeout, **kw)
+
+
+def run_once(out, scene, *extra):
+    """Runs SCENE into the folder OUT on one thread unless a finished run is already there; OUT."""
+    if not os.path.exists(os.path.join(out, "summary.json")):
+        r = pavedem("run", scene, "--out", out, "--threads", "1", *extra)
+        assert r.returncode == 0, r.stderr
+    return out
+
+
+def stop_mid_gyrations_and_resume(scene, out, at_most, total):
+    """Runs the gyratory SCENE into OUT on two threads, freezes it once gyrations 0-2 are in gyrations.csv
+    (stop_when checks while the run cannot move), checks that it is at most AT_MOST of its TOTAL rows in (the middle
+    of the run, on a machine of any speed), stops it there with SIGINT (exit 4, before its end) and resumes it on one
+    thread to the end."""
+    env = dict(os.environ, OMP_NUM_THREADS="2", OMP_WAIT_POLICY="passive")
+    p = subprocess.Popen([os.environ.get("PAVEDEM", ""), "run", scene, "--out", out, "--threads", "2"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    path = os.path.join(out, "gyrations.csv")
+    stop_when(p, lambda: complete_rows(path) >= 3)
+    n = complete_rows(path)
+    assert 3 <= n <= at_most, f"frozen after {n} rows of gyrations.csv, not in the middle"
+    signal_at(p, signal.SIGINT)
+    _, err = p.communicate(timeout=600)
+    assert p.returncode == 4, (p.returncode, err)
+    assert complete_rows(path) < total, "the run went on to its end"
+    r = pavedem("resume", out, "--threads", "1")
+    assert r.returncode == 0, r.stderr
 
 
 def run_tests(namespace, tmp, binary):

@@ -13,7 +13,8 @@ import sys
 import tempfile
 import time
 
-from harness import complete_rows, run_tests, scene_path, scene_text, signal_at, stop_when  # tests/py/harness.py
+from harness import (complete_rows, pavedem, run_once, run_tests, scene_path, scene_text,  # tests/py/harness.py
+                     signal_at, stop_when)
 
 PAVEDEM = os.environ.get("PAVEDEM", "")
 TMP = tempfile.mkdtemp(prefix="pavedem_ckpt_")
@@ -28,17 +29,11 @@ def scene_file():
     return scene_path(SCENE)
 
 
-def run(*args, env_threads="1"):
-    env = dict(os.environ, OMP_NUM_THREADS=env_threads, OMP_WAIT_POLICY="passive")
-    return subprocess.run([PAVEDEM, *args], capture_output=True, text=True, env=env, timeout=600)
+run = pavedem  # tests/py/harness.py
 
 
 def reference():
-    out = os.path.join(TMP, "ref")
-    if not os.path.exists(os.path.join(out, "summary.json")):
-        r = run("run", scene_file(), "--out", out, "--threads", "1")
-        assert r.returncode == 0, r.stderr
-    return out
+    return run_once(os.path.join(TMP, "ref"), scene_file())
 
 
 def assert_same(a, b):

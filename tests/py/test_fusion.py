@@ -19,7 +19,7 @@ import tempfile
 import threading
 import time
 
-from harness import complete_rows, run_tests, scene_text, signal_at, stop_when  # tests/py/harness.py
+from harness import pavedem, run_tests, scene_text, stop_mid_gyrations_and_resume  # tests/py/harness.py
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "studies"))
 from fusion_twin_experiment import angles, rms, rows  # noqa: E402 (the twin study's measures)
@@ -64,9 +64,7 @@ def write(name, text):
     return path
 
 
-def run(*args, threads="1", **kw):
-    env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_WAIT_POLICY="passive")
-    return subprocess.run([PAVEDEM, *args], capture_output=True, text=True, env=env, timeout=600, **kw)
+run = pavedem  # tests/py/harness.py
 
 
 def once(name, scene_text, *extra):
@@ -382,21 +380,8 @@ def test_stopped_and_resumed_fused_run_equals_one_left_alone():
     ref = fused()
     out = os.path.join(TMP, "int")
     scene = write("int.toml", MODEL + FUSION)
-    env = dict(os.environ, OMP_NUM_THREADS="2", OMP_WAIT_POLICY="passive")
-    p = subprocess.Popen([PAVEDEM, "run", scene, "--out", out, "--threads", "2"], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, env=env)
-    # Stopped while it gyrates and fuses: frozen once gyrations 0-2 are written (harness.stop_when checks while the
-    # run cannot move), and signalled there, at most 6 of its 9 rows in, on a machine of any speed.
-    path = os.path.join(out, "gyrations.csv")
-    stop_when(p, lambda: complete_rows(path) >= 3)
-    n = complete_rows(path)
-    assert 3 <= n <= 6, f"frozen after {n} rows of gyrations.csv, not in the middle"
-    signal_at(p, signal.SIGINT)
-    _, err = p.communicate(timeout=600)
-    assert p.returncode == 4, (p.returncode, err)
-    assert complete_rows(path) < 9, "the run went on to its end"
-    r = run("resume", out, "--threads", "1")
-    assert r.returncode == 0, r.stderr
+    # Stopped while it gyrates and fuses, at most 6 of its 9 rows in.
+    stop_mid_gyrations_and_resume(scene, out, 6, 9)
     for f in ["fusion.csv", "sensors.csv", "tracked.csv", "gyrations.csv"]:
         assert filecmp.cmp(os.path.join(ref, f), os.path.join(out, f), shallow=False), f"{f} differs"
 

@@ -9,15 +9,14 @@ import csv
 import filecmp
 import json
 import os
-import signal
-import subprocess
 import sys
 import tempfile
 
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
 
-from harness import complete_rows, run_tests, scene_path, scene_text, signal_at, stop_when  # tests/py/harness.py
+from harness import (pavedem, run_once, run_tests, scene_path, scene_text,  # tests/py/harness.py
+                     stop_mid_gyrations_and_resume)
 
 PAVEDEM = os.environ.get("PAVEDEM", "")
 TMP = tempfile.mkdtemp(prefix="pavedem_gyr_")
@@ -33,17 +32,11 @@ def scene_file():
     return scene_path(SCENE)
 
 
-def run(*args, threads="1"):
-    env = dict(os.environ, OMP_NUM_THREADS=threads, OMP_WAIT_POLICY="passive")
-    return subprocess.run([PAVEDEM, *args], capture_output=True, text=True, env=env, timeout=600)
+run = pavedem  # tests/py/harness.py
 
 
 def reference():
-    out = os.path.join(TMP, "ref")
-    if not os.path.exists(os.path.join(out, "summary.json")):
-        r = run("run", scene_file(), "--out", out, "--threads", "1")
-        assert r.returncode == 0, r.stderr
-    return out
+    return run_once(os.path.join(TMP, "ref"), scene_file())
 
 
 def rows(path):
@@ -114,21 +107,8 @@ def test_gyratory_files():
 def test_stopped_and_resumed_gyratory_run_equals_one_left_alone():
     ref = reference()
     out = os.path.join(TMP, "int")
-    env = dict(os.environ, OMP_NUM_THREADS="2", OMP_WAIT_POLICY="passive")
-    p = subprocess.Popen([PAVEDEM, "run", scene_file(), "--out", out, "--threads", "2"], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True, env=env)
-    # Stopped while it gyrates: frozen once gyrations 0-2 are written (harness.stop_when checks while the run cannot
-    # move), and signalled there, at most 7 of its 11 rows in, on a machine of any speed.
-    path = os.path.join(out, "gyrations.csv")
-    stop_when(p, lambda: complete_rows(path) >= 3)
-    n = complete_rows(path)
-    assert 3 <= n <= 7, f"frozen after {n} rows of gyrations.csv, not in the middle"
-    signal_at(p, signal.SIGINT)
-    _, err = p.communicate(timeout=600)
-    assert p.returncode == 4, (p.returncode, err)
-    assert complete_rows(path) < 11, "the run went on to its end"
-    r = run("resume", out, "--threads", "1")
-    assert r.returncode == 0, r.stderr
+    # Stopped while it gyrates, at most 7 of its 11 rows in.
+    stop_mid_gyrations_and_resume(scene_file(), out, 7, 11)
     for f in FILES:
         assert filecmp.cmp(os.path.join(ref, f), os.path.join(out, f), shallow=False), f"{f} differs"
     a = json.load(open(os.path.join(ref, "summary.json")))["gyratory"]
