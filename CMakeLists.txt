@@ -33,10 +33,17 @@ add_custom_target(pavedem_revision COMMAND ${PAVEDEM_REVISION_CMD} BYPRODUCTS ${
 add_library(pavedem_core STATIC ${PAVEDEM_SOURCES} ${PAVEDEM_REVISION})
 add_dependencies(pavedem_core pavedem_revision)
 target_include_directories(pavedem_core PUBLIC src)
-# The report script of `pavedem analyze`, embedded in the binary so that an installed pavedem needs no data files.
-file(READ src/pavedem/io/report.py PAVEDEM_REPORT_PY)
-configure_file(src/pavedem/io/report_py.hpp.in ${CMAKE_BINARY_DIR}/generated/pavedem/io/report_py.hpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS src/pavedem/io/report.py)
+# The Python scripts that draw plots, embedded in the binary so that an installed pavedem needs no data files: SRC
+# becomes the string NAME in namespace NS of the header build/generated/HEADER.
+function(pavedem_embed_script src header ns name)
+  file(READ ${PROJECT_SOURCE_DIR}/${src} PAVEDEM_EMBED_TEXT)
+  set(PAVEDEM_EMBED_SOURCE ${src})
+  set(PAVEDEM_EMBED_NAMESPACE ${ns})
+  set(PAVEDEM_EMBED_NAME ${name})
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/embedded_script.hpp.in ${CMAKE_BINARY_DIR}/generated/${header} @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${src})
+endfunction()
+pavedem_embed_script(src/pavedem/io/report.py pavedem/io/report_py.hpp pavedem::io kReportPy)  # pavedem analyze
 target_include_directories(pavedem_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(pavedem_core PUBLIC PAVEDEM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pavedem_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json

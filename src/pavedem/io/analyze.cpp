@@ -3,17 +3,9 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <poll.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -21,6 +13,7 @@
 #include "pavedem/analysis/network.hpp"
 #include "pavedem/analysis/sensor_file.hpp"
 #include "pavedem/core/files.hpp"
+#include "pavedem/core/subprocess.hpp"
 #include "pavedem/core/types.hpp"
 #include "pavedem/core/version.hpp"
 #include "pavedem/io/report_py.hpp"
@@ -32,57 +25,6 @@ using nlohmann::json;
 namespace pavedem::io {
 
 namespace {
-
-constexpr int kInterrupted = -1000;
-
-/// Runs `args` (argv, the program first) with its standard output and error into `log`; its exit status, or -1 when
-/// it could not start, or kInterrupted after `interrupted` said so (the child is ended first).
-int run_child(const std::vector<std::string>& args, std::string& log, const std::function<bool()>& interrupted) {
-  int fd[2];
-  if (::pipe(fd) != 0) return -1;
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fd[0]), ::close(fd[1]);
-    return -1;
-  }
-  if (pid == 0) {
-    ::dup2(fd[1], STDOUT_FILENO);
-    ::dup2(fd[1], STDERR_FILENO);
-    ::close(fd[0]), ::close(fd[1]);
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    std::fprintf(stderr, "cannot run %s: %s\n", argv[0], std::strerror(errno));
-    ::_exit(127);
-  }
-  ::close(fd[1]);
-  char buf[512];
-  bool stopped = false;
-  for (;;) {
-    if (interrupted && interrupted()) {
-      ::kill(pid, SIGTERM);
-      stopped = true;
-      break;
-    }
-    // Wait at most 0.2 s at a time, so that a signal that came just before the wait is seen soon.
-    pollfd p{fd[0], POLLIN, 0};
-    const int ready = ::poll(&p, 1, 200);
-    if (ready < 0 && errno != EINTR) break;
-    if (ready <= 0) continue;
-    const ssize_t n = ::read(fd[0], buf, sizeof buf);
-    if (n > 0)
-      log.append(buf, static_cast<std::size_t>(n));
-    else if (n == 0 || errno != EINTR)
-      break;  // the end of its output
-  }
-  ::close(fd[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (stopped) return kInterrupted;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
 
 /// The scenario whose run folder `run` is: the one its summary.json names, else the first whose first file is there
 /// (a run stopped before its summary was written), or null.
@@ -289,29 +231,21 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
 
   if (o.plots) {
     // report.py (embedded at build time) draws the PNGs and report.html from the files above.
-    const fs::path script = out / ".report.py";
-    write_atomic(script.string(), kReportPy);
-    // Debian's system Python sees python3-matplotlib; $PAVEDEM_PYTHON names another interpreter.
-    const char* env = std::getenv("PAVEDEM_PYTHON");
-    const std::string python = env && *env ? env : "/usr/bin/python3";
-    std::vector<std::string> args = {python, script.string(), out.string()};
+    std::vector<std::string> args = {out.string()};
     if (!o.run_dir.empty()) args.insert(args.end(), {"--run", o.run_dir});
-    std::string log;
-    const int rc = run_child(args, log, o.interrupted);
-    if (rc == kInterrupted) {
-      fs::remove(script);
+    const ScriptRun py = run_python_script(kReportPy, (out / ".report.py").string(), args, o.interrupted);
+    if (py.status == kChildInterrupted) {
       throw InterruptedError(
           fmt::format("stopped by a signal while drawing the plots of {}; the results written so far "
                       "are whole: `pavedem analyze {}` makes the report",
                       out.string(), o.run_dir.empty() ? out.string() : o.run_dir));
     }
-    res.report_written = rc == 0 && fs::exists(out / "report.html");
+    res.report_written = py.status == 0 && fs::exists(out / "report.html");
     if (!res.report_written)
       res.warnings.push_back(
           fmt::format("the plots and report.html could not be made (needs {} with "
                       "python3-matplotlib): {}",
-                      python, log.empty() ? "no output" : log));
-    fs::remove(script);
+                      py.python, py.log.empty() ? "no output" : py.log));
   }
   return res;
 }
