@@ -19,6 +19,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)  # fusion/line_stream: the reader thread of --sensor-stream
+find_package(Ceres 2.1 REQUIRED)  # calibration/: the nonlinear least squares of `pavedem calibrate`
 
 option(PAVEDEM_TESTS "Build the test suite" ON)
 option(PAVEDEM_BENCH "Build the benchmarks" OFF)
@@ -44,10 +45,13 @@ function(pavedem_embed_script src header ns name)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${src})
 endfunction()
 pavedem_embed_script(src/pavedem/io/report.py pavedem/io/report_py.hpp pavedem::io kReportPy)  # pavedem analyze
+pavedem_embed_script(src/pavedem/calibration/modulus_plots.py pavedem/calibration/modulus_plots_py.hpp
+                     pavedem::calibration kModulusPlotsPy)  # pavedem calibrate modulus
 target_include_directories(pavedem_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_compile_definitions(pavedem_core PUBLIC PAVEDEM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(pavedem_core PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
                       tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX Threads::Threads)
+target_link_libraries(pavedem_core PRIVATE Ceres::ceres)
 
 # The built-in default scene (`pavedem run` with no scene) is examples/default.toml, compiled in.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/default.toml)

@@ -1,12 +1,16 @@
 // The pavedem command line: `pavedem run [SCENE.toml]`, `pavedem check [SCENE.toml]`, `pavedem resume RUN_DIR`,
 // `pavedem analyze [RUN_DIR] [--sensor-file LAB.csv]`. Without a scene, `run` and `check` take the built-in default
 // (examples/default.toml, compiled in: a gyratory specimen with two sensors).
-// Exit codes: 0 success, 2 bad input, 3 the simulation failed, 4 interrupted (checkpoint written), 1 any other error.
+// `pavedem calibrate modulus DATA.csv --temperature T --out DIR`: Burger's constants from a dynamic-modulus test.
+// Exit codes: 0 success, 2 bad input, 3 the simulation failed, 4 interrupted (checkpoint written), 5 a calibration's
+// fit did not converge, 1 any other error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "pavedem/calibration/fit.hpp"
+#include "pavedem/calibration/modulus_outputs.hpp"
 #include "pavedem/core/version.hpp"
 #include "pavedem/fusion/component.hpp"
 #include "pavedem/fusion/synthetic.hpp"
@@ -100,6 +104,32 @@ int main(int argc, char** argv) {
                    "particle ids whose contact stress to compute at each snapshot (default: the sensors)")
       ->delimiter(',');
 
+  // pavedem calibrate KIND: model constants fitted to a laboratory test (docs/calibration.md), one subcommand per
+  // test.
+  CLI::App* calibrate =
+      app.add_subcommand("calibrate", "fit model constants to a laboratory test (docs/calibration.md)");
+  calibrate->require_subcommand(1);
+  pavedem::calibration::CalibrateModulusOptions copt;
+  bool cal_no_plots = false;
+  CLI::App* cal_modulus = calibrate->add_subcommand(
+      "modulus", "Burger's E1, eta1, E2, eta2 from a dynamic-modulus test: master curve, shift factors, intervals");
+  cal_modulus->add_option("data", copt.data, "CSV: temperature_c,frequency_hz,modulus_mpa,phase_angle_deg")->required();
+  cal_modulus->add_option("--temperature", copt.temperature_c, "temperature of Burger's constants, C")->required();
+  cal_modulus->add_option("--out", copt.out_dir, "output folder (burgers.json, burgers.toml, plots)")->required();
+  cal_modulus->add_flag("--master-shifts", copt.fit.master_shifts,
+                        "hold the master curve's shift factors in Burger's fit (default: fitted with it)");
+  cal_modulus
+      ->add_option("--modulus-tolerance", copt.fit.modulus_tolerance,
+                   "Burger's model departs where |E*| is off by more than this fraction (0.1)")
+      ->check(CLI::PositiveNumber);
+  cal_modulus
+      ->add_option("--phase-tolerance", copt.fit.phase_tolerance_deg,
+                   "... or the phase angle by more than this, deg (5)")
+      ->check(CLI::PositiveNumber);
+  cal_modulus->add_option("--max-iterations", copt.fit.max_iterations, "per start of each fit (200)")
+      ->check(CLI::Range(1, 100000));
+  cal_modulus->add_flag("--no-plots", cal_no_plots, "JSON, TOML and CSV only: no PNG plots");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -122,6 +152,16 @@ int main(int argc, char** argv) {
     // SIGINT/SIGTERM from here to the end: a run stops at its next step with a checkpoint, an analysis with its
     // plotting ended (both exit 4).
     const pavedem::io::StopSignals signals(true);
+    if (cal_modulus->parsed()) {
+      copt.plots = !cal_no_plots;
+      copt.interrupted = [] { return pavedem::io::StopSignals::received() != 0; };
+      const auto r = pavedem::calibration::calibrate_modulus_files(copt);
+      for (const std::string& w : r.warnings) std::fprintf(stderr, "pavedem: warning: %s\n", w.c_str());
+      std::fputs(pavedem::calibration::summary_lines(r.calibration).c_str(), stdout);
+      std::fprintf(stderr, "pavedem: calibration in %s (%s)\n", copt.out_dir.c_str(),
+                   fmt::format("{}", fmt::join(r.files, ", ")).c_str());
+      return 0;
+    }
     if (analyze->parsed()) {
       aopt.plots = !no_plots;
       aopt.interrupted = [] { return pavedem::io::StopSignals::received() != 0; };
@@ -201,6 +241,9 @@ int main(int argc, char** argv) {
   } catch (const pavedem::InterruptedError& e) {
     std::fprintf(stderr, "pavedem: %s\n", e.what());
     return 4;
+  } catch (const pavedem::calibration::FitError& e) {
+    std::fprintf(stderr, "pavedem: fit failed: %s\n", e.what());
+    return 5;
   } catch (const pavedem::SimulationError& e) {
     std::fprintf(stderr, "pavedem: simulation failed: %s\n", e.what());
     return 3;

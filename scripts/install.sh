@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 
 packages=(g++ cmake make pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev libtomlplusplus-dev libcli11-dev
           libgtest-dev python3 python3-numpy python3-vtk9 python3-matplotlib)
+packages+=(libceres-dev)  # Ceres Solver: the nonlinear least squares of `pavedem calibrate` (calibration/)
 # scripts/test.sh adds what only the tests need (chromium, to open report.html in a real headless browser;
 # clang-format, for the formatting check).
 read -r -a extra <<<"${PAVEDEM_EXTRA_PACKAGES:-}"

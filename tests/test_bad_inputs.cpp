@@ -37,6 +37,7 @@ namespace {
 namespace fs = std::filesystem;
 using pavedem::InputError;
 using pavedem::io::load_scene;
+using pavedem::test::reports;
 
 const fs::path kCorpus = fs::path(PAVEDEM_SOURCE_DIR) / "tests" / "data" / "bad_inputs";
 // Each input must be refused well within this much CPU time (they take milliseconds; the million bad lines a quarter
@@ -126,33 +127,6 @@ std::vector<std::pair<std::string, std::vector<std::string>>> overrides_of(const
   }
   if (!pending.empty()) out.emplace_back("(end of file)", pending);  // an expectation with no override: fails below
   return out;
-}
-
-/// Whether a line of `msg` holds `prefix` + the pieces of `pattern` cut at "...", in this order, the first piece
-/// right after the prefix ("..." stands for any text).
-bool reports(const std::string& msg, const std::string& prefix, const std::string& pattern) {
-  std::vector<std::string> pieces;
-  for (std::size_t at = 0;;) {
-    const std::size_t dots = pattern.find("...", at);
-    pieces.push_back(pattern.substr(at, dots == std::string::npos ? std::string::npos : dots - at));
-    if (dots == std::string::npos) break;
-    at = dots + 3;
-  }
-  std::istringstream lines(msg);
-  for (std::string line; std::getline(lines, line);) {
-    for (std::size_t start = line.find(prefix + pieces[0]); start != std::string::npos;
-         start = line.find(prefix + pieces[0], start + 1)) {
-      std::size_t at = start + prefix.size() + pieces[0].size();
-      bool all = true;
-      for (std::size_t k = 1; k < pieces.size() && all; ++k) {
-        at = line.find(pieces[k], at);
-        all = at != std::string::npos;
-        if (all) at += pieces[k].size();
-      }
-      if (all) return true;
-    }
-  }
-  return false;
 }
 
 class BadInputs : public ::testing::Test {

@@ -46,6 +46,33 @@ inline std::string scene_text(const std::string& name, const std::vector<Replace
   return text;
 }
 
+/// Whether a line of an error message `msg` holds `prefix` + the pieces of `pattern` cut at "...", in this order, the
+/// first piece right after the prefix ("..." stands for any text).
+inline bool reports(const std::string& msg, const std::string& prefix, const std::string& pattern) {
+  std::vector<std::string> pieces;
+  for (std::size_t at = 0;;) {
+    const std::size_t dots = pattern.find("...", at);
+    pieces.push_back(pattern.substr(at, dots == std::string::npos ? std::string::npos : dots - at));
+    if (dots == std::string::npos) break;
+    at = dots + 3;
+  }
+  std::istringstream lines(msg);
+  for (std::string line; std::getline(lines, line);) {
+    for (std::size_t start = line.find(prefix + pieces[0]); start != std::string::npos;
+         start = line.find(prefix + pieces[0], start + 1)) {
+      std::size_t at = start + prefix.size() + pieces[0].size();
+      bool all = true;
+      for (std::size_t k = 1; k < pieces.size() && all; ++k) {
+        at = line.find(pieces[k], at);
+        all = at != std::string::npos;
+        if (all) at += pieces[k].size();
+      }
+      if (all) return true;
+    }
+  }
+  return false;
+}
+
 /// Puts the OpenMP thread count back when the test leaves, also when an ASSERT returns early, so that the tests
 /// after it run on the default count.
 struct RestoreThreadCount {
