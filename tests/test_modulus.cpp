@@ -213,21 +213,24 @@ TEST(Modulus, NoisyDataRecoveredWithinTheIntervals) {
 
 TEST(Modulus, MasterShiftsHeldCarryTheSigmoidsBiasIntoBurgersConstants) {
   // With the shift factors held at the master curve's (--master-shifts), Burger's constants inherit the sigmoid's
-  // error on data that a sigmoid does not describe (Burger's own): the maxwell viscosity of the example's data is
-  // then several standard errors off, while the fit with the shifts free recovers it (the reason for the default).
+  // error on data that a sigmoid does not describe (Burger's own, at the example's plan and noise, seeds 1-5): the
+  // maxwell viscosity is then more than 5 standard errors off, while the fit with the shifts free recovers it within
+  // 2 (the reason for the default).
   const Mix& mid = kChenHuangShu[1];
-  const ModulusData d = burgers_data(mid.b, Plan{}, 0.025, 1.0, 1);
-  FitOptions held;
-  held.master_shifts = true;
-  const BurgersFit h = calibrate_modulus(d, 20.0, held).burgers;
-  const BurgersFit f = calibrate_modulus(d, 20.0).burgers;
-  EXPECT_FALSE(h.shifts_fitted);
-  EXPECT_EQ(h.dof, 60 - 4);
   auto z = [&](const BurgersFit& b) {
     return std::fabs(std::log(b.constants.maxwell_viscosity / mid.b.maxwell_viscosity)) / b.log_standard_errors[1];
   };
-  EXPECT_GT(z(h), 3.0);
-  EXPECT_LT(z(f), 2.0);
+  FitOptions held;
+  held.master_shifts = true;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const ModulusData d = burgers_data(mid.b, Plan{}, 0.025, 1.0, seed);
+    const BurgersFit h = calibrate_modulus(d, 20.0, held).burgers;
+    const BurgersFit f = calibrate_modulus(d, 20.0).burgers;
+    EXPECT_FALSE(h.shifts_fitted);
+    EXPECT_EQ(h.dof, 60 - 4);
+    EXPECT_GT(z(h), 5.0) << "seed " << seed;
+    EXPECT_LT(z(f), 2.0) << "seed " << seed;
+  }
 }
 
 TEST(Modulus, AnotherTemperatureScalesTheViscositiesByItsShiftFactor) {

@@ -34,6 +34,7 @@ def generator():
     spec = importlib.util.spec_from_file_location("make_synthetic",
                                                   os.path.join(SOURCE_DIR, "examples", "modulus", "make_synthetic.py"))
     mod = importlib.util.module_from_spec(spec)
+    sys.dont_write_bytecode = True  # no __pycache__ left in the source tree
     spec.loader.exec_module(mod)
     return mod
 
