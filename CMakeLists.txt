@@ -32,6 +32,9 @@ execute_process(COMMAND ${PAVEDEM_REVISION_CMD})
 add_custom_target(pavedem_revision COMMAND ${PAVEDEM_REVISION_CMD} BYPRODUCTS ${PAVEDEM_REVISION} VERBATIM)
 add_library(pavedem_core STATIC ${PAVEDEM_SOURCES} ${PAVEDEM_REVISION})
 add_dependencies(pavedem_core pavedem_revision)
+# `pavedem sweep` runs the Python package of this source tree (python/pavedem) while it is there, else the installed one.
+set_source_files_properties(src/pavedem/io/sweep.cpp PROPERTIES
+  COMPILE_DEFINITIONS PAVEDEM_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 target_include_directories(pavedem_core PUBLIC src)
 # The report script of `pavedem analyze`, embedded in the binary so that an installed pavedem needs no data files.
 file(READ src/pavedem/io/report.py PAVEDEM_REPORT_PY)

@@ -1,7 +1,8 @@
 // The pavedem command line: `pavedem run [SCENE.toml]`, `pavedem check [SCENE.toml]`, `pavedem resume RUN_DIR`,
-// `pavedem analyze [RUN_DIR] [--sensor-file LAB.csv]`. Without a scene, `run` and `check` take the built-in default
-// (examples/default.toml, compiled in: a gyratory specimen with two sensors).
-// Exit codes: 0 success, 2 bad input, 3 the simulation failed, 4 interrupted (checkpoint written), 1 any other error.
+// `pavedem analyze [RUN_DIR] [--sensor-file LAB.csv]`, `pavedem sweep STUDY.toml`. Without a scene, `run` and `check`
+// take the built-in default (examples/default.toml, compiled in: a gyratory specimen with two sensors).
+// Exit codes: 0 success, 2 bad input, 3 the simulation failed, 4 interrupted (checkpoint written), 1 any other error;
+// for `sweep`, 3 some of its runs failed, 4 stopped (its table holds the runs finished).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "pavedem/io/run.hpp"
 #include "pavedem/io/signals.hpp"
 #include "pavedem/io/scene.hpp"
+#include "pavedem/io/sweep.hpp"
 
 namespace pavedem::app {
 extern const char* const kDefaultScene;
@@ -100,6 +102,32 @@ int main(int argc, char** argv) {
                    "particle ids whose contact stress to compute at each snapshot (default: the sensors)")
       ->delimiter(',');
 
+  pavedem::io::SweepOptions sweep_opt;
+  bool sweep_no_plots = false;
+  CLI::App* sweep =
+      app.add_subcommand("sweep", "run a study's cases (a grid of scene keys x seeds) on Dask: sweep.csv");
+  sweep->add_option("study", sweep_opt.study, "study file (TOML, docs/sweep.md)")->required();
+  sweep->add_option("--out", sweep_opt.out_dir, "sweep folder (default: runs/<study name>)");
+  sweep->add_option("--workers", sweep_opt.workers, "worker processes of the local cluster (default: cores / threads)")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_option("--threads-per-case", sweep_opt.threads_per_case, "pavedem run --threads of each case (1)")
+      ->check(CLI::Range(1, 1024));
+  sweep
+      ->add_option("--scheduler", sweep_opt.scheduler,
+                   "a running Dask scheduler, tcp://HOST:PORT (default: a local cluster)")
+      ->excludes("--workers");
+  sweep->add_flag(
+      "--store", sweep_opt.store,
+      "with --scheduler: the workers see DIR (a shared file system) and make each case's whole folder there");
+  sweep->add_option("--retries", sweep_opt.retries, "reruns of a case whose worker died (2)")
+      ->check(CLI::Range(0, 100));
+  sweep->add_option("--worker-pavedem", sweep_opt.worker_pavedem,
+                    "the pavedem binary on the workers (default: this one)");
+  sweep->add_flag("--rerun-changed", sweep_opt.rerun_changed,
+                  "run again the cases that DIR/sweep.csv holds from another scene or pavedem version");
+  sweep->add_flag("--no-plots", sweep_no_plots, "no DIR/plots/*.png");
+  sweep->add_flag("--list", sweep_opt.list_only, "check the study and list its runs; run nothing");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -152,6 +180,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "pavedem: analysis warning: %s\n", e.what());
       }
     };
+    if (sweep->parsed()) {
+      sweep_opt.plots = !sweep_no_plots;
+      return pavedem::io::run_sweep(sweep_opt);
+    }
     if (mklab->parsed()) {
       synth.omega = !synth_no_omega;
       const std::string in = std::filesystem::is_directory(synth_in) ? synth_in + "/sensors.csv" : synth_in;

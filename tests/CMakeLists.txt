@@ -17,7 +17,8 @@ foreach(t ${PAVEDEM_PY_TESTS})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME py.${name} COMMAND ${SYSTEM_PYTHON} ${t})
   set_tests_properties(py.${name} PROPERTIES
-    ENVIRONMENT "PAVEDEM=$<TARGET_FILE:pavedem>;PAVEDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    ENVIRONMENT "PAVEDEM=$<TARGET_FILE:pavedem>;PAVEDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONPATH=${PROJECT_SOURCE_DIR}/python"
+    SKIP_RETURN_CODE 77  # a test whose Python modules are missing says which and exits 77
     TIMEOUT 600)
 endforeach()
 

@@ -1,7 +1,7 @@
 """What the tests/py/test_*.py scripts share. The runner: every function named test_* in the calling module is one
 check; one line per check, then "N passed, M failed"; the exit status is non-zero when any failed. The temporary
 folder is removed when all passed and kept (and named) otherwise. The one reader of the scene fixtures of
-tests/data/scenes/ (scene_text, scene_path). And the signal tests' way of stopping a run at a known point
+tests/data/scenes/ (scene_text, scene_path) and the study fixtures of tests/data/studies/ (study_text). And the signal tests' way of stopping a run at a known point
 (stop_when, signal_at)."""
 import os
 import shutil
@@ -29,6 +29,28 @@ def scene_text(name, *replacements):
     `--set KEY=VALUE` on its command line."""
     with open(scene_path(name)) as f:
         text = f.read()
+    for old, new in replacements:
+        n = text.count(old)
+        if n != 1:
+            raise ValueError(f"{name}.toml: {old!r} occurs {n} times, not once")
+        text = text.replace(old, new)
+    return text
+
+
+STUDIES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "studies")
+
+
+def study_text(name, *replacements):
+    """The text of the study fixture tests/data/studies/NAME.toml (`pavedem sweep`), with its `scene` made an absolute
+    path (so that the text can be written anywhere) and then each (old, new) of `replacements` applied as
+    scene_text does."""
+    path = os.path.normpath(os.path.join(STUDIES, name + ".toml"))
+    with open(path) as f:
+        text = f.read()
+    scene = 'scene = "../scenes/'
+    if text.count(scene) != 1:
+        raise ValueError(f"{name}.toml: {scene!r} occurs {text.count(scene)} times, not once")
+    text = text.replace(scene, f'scene = "{os.path.normpath(SCENES)}/')
     for old, new in replacements:
         n = text.count(old)
         if n != 1:
