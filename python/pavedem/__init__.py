@@ -6,7 +6,7 @@
 
 pandas is imported when a table is first read; pavedem.sweep (the driver) needs Dask distributed.
 """
-from .runs import Run, read_json, read_run, read_table
+from .runs import Run, read_json, read_rows, read_run, read_table
 from .sweep_table import read_sweep, run_values
 
-__all__ = ["Run", "read_json", "read_run", "read_sweep", "read_table", "run_values"]
+__all__ = ["Run", "read_json", "read_rows", "read_run", "read_sweep", "read_table", "run_values"]

@@ -9,6 +9,7 @@ Tables are read when first asked for (particles.csv can be large) and kept. Colu
 network, material) are strings even where every name looks like a number. The columns are those of docs/config.md
 and docs/analysis.md.
 """
+import csv
 import functools
 import json
 import os
@@ -42,6 +43,15 @@ def leading_comments(path):
                 break
             n += 1
     return n
+
+
+def read_rows(path):
+    """The rows of a CSV file as dicts of strings, as Python's csv module reads them ('#' lines at its top skipped);
+    no pandas. The values are the file's text itself (a number as written, to be converted by the caller)."""
+    with open(path, newline="") as f:
+        for _ in range(leading_comments(path)):
+            f.readline()
+        return list(csv.DictReader(f))
 
 
 def read_table(path, strings=NAME_COLUMNS):

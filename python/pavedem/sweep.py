@@ -370,6 +370,7 @@ class Driver:
                         + (f": {res['message']}" if res["message"] else "")
                         + f" [{done + failed} of {len(plan['runs'])}]")
                 if code == 1:
+                    logging.getLogger("distributed").setLevel(logging.CRITICAL)  # its reconnection tracebacks
                     print(f"pavedem: error: lost the Dask scheduler {plan['scheduler']}: the table holds the runs "
                           f"finished; start the cluster again and run the same command (they are skipped)",
                           file=sys.stderr)

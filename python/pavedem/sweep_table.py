@@ -11,6 +11,7 @@ import io
 import math
 import os
 
+from . import runs
 from .runs import read_table
 
 FIRST = ("case",)
@@ -120,10 +121,7 @@ def write_table(path, keys, rows):
 
 def read_rows(path):
     """The rows of a sweep.csv as dicts of strings ([] when the file is not there)."""
-    if not os.path.exists(path):
-        return []
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    return runs.read_rows(path) if os.path.exists(path) else []
 
 
 def read_sweep(path):

@@ -1,7 +1,8 @@
-"""What the studies read from a pavedem run folder, in one place, and the few measures that pavedem itself does not
-compute.
+"""What the studies read from a pavedem run folder, through the pavedem package's reader (python/pavedem, this
+checkout's), and the few measures that pavedem itself does not compute.
 
-Every measure that `pavedem run` or `pavedem analyze` writes is read from its file, never recomputed here:
+Every measure that `pavedem run` or `pavedem analyze` writes is read from its file by pavedem.read_run, never
+recomputed here:
   gyrations.csv          height and %Gmm per gyration                               gyrations()
   layers.csv             packing fraction per layer at the gyrations of layers_at   packing_by_gyration()
   relative_rotation.csv  relative rotation per sensor and gyration cycle            relative_rotation()
@@ -18,36 +19,42 @@ Computed here, because pavedem does not: the mean packing of the lower and the u
 rotation of tracked particles, which pavedem analyses when their record is given to `pavedem analyze` as sensors
 (tracked_relative_rotation).
 
-The pavedem command is $PAVEDEM, else build/pavedem of this checkout. Debian's /usr/bin/python3 (numpy).
+The pavedem command is $PAVEDEM, else build/pavedem of this checkout. Debian's /usr/bin/python3 (numpy, pandas).
 """
-import csv
-import json
 import math
 import os
 import shutil
 import subprocess
+import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 DATA = os.path.join(ROOT, "docs", "data")
 IMG = os.path.join(ROOT, "docs", "img")
+sys.path.insert(0, os.path.join(ROOT, "python"))  # this checkout's package, before an installed one
+import pavedem  # noqa: E402
 
 
-def pavedem():
+def pavedem_command():
     """The pavedem command: $PAVEDEM, else build/pavedem of this checkout."""
     return os.environ.get("PAVEDEM", os.path.join(ROOT, "build", "pavedem"))
 
 
 def rows(path):
-    """The rows of a CSV file as dicts ('#' comment lines skipped)."""
-    with open(path) as f:
-        return list(csv.DictReader(r for r in f if not r.startswith("#")))
+    """The rows of a CSV file as dicts of strings ('#' lines at its top skipped)."""
+    return pavedem.read_rows(path)
+
+
+def _table(run, name):
+    df = getattr(pavedem.read_run(run), name)
+    if df is None:
+        raise FileNotFoundError(os.path.join(run, pavedem.runs.TABLES[name]))
+    return df
 
 
 def gyrations(run):
     """gyrations.csv: (gyration numbers, height in mm, %Gmm), as lists in file order."""
-    g = rows(os.path.join(run, "gyrations.csv"))
-    return ([int(r["gyration"]) for r in g], [float(r["height_mm"]) for r in g],
-            [float(r["gmm_percent"]) for r in g])
+    g = _table(run, "gyrations")
+    return [int(n) for n in g["gyration"]], [float(h) for h in g["height_mm"]], [float(x) for x in g["gmm_percent"]]
 
 
 def gmm_by_gyration(run):
@@ -62,8 +69,8 @@ def gmm_by_gyration(run):
 def packing_by_gyration(run):
     """gyration -> the packing fraction of each layer of layers.csv, bottom layer first."""
     by_g = {}
-    for r in rows(os.path.join(run, "layers.csv")):
-        by_g.setdefault(int(r["gyration"]), []).append((int(r["layer"]), float(r["packing_fraction"])))
+    for g, layer, p in _table(run, "layers")[["gyration", "layer", "packing_fraction"]].itertuples(index=False):
+        by_g.setdefault(int(g), []).append((int(layer), float(p)))
     return {g: [p for _, p in sorted(v)] for g, v in by_g.items()}
 
 
@@ -86,17 +93,15 @@ def half_gains(run, g0, g1):
 
 
 def summary(run):
-    with open(os.path.join(run, "summary.json")) as f:
-        return json.load(f)
+    """summary.json of a run folder (FileNotFoundError when there is none: a run that failed or stopped)."""
+    if not os.path.exists(os.path.join(run, "summary.json")):
+        raise FileNotFoundError(os.path.join(run, "summary.json"))
+    return pavedem.read_run(run).summary
 
 
 def analysis(run):
     """analysis.json of a run folder ({} when there is none: a run that stopped writes none)."""
-    path = os.path.join(run, "analysis.json")
-    if not os.path.exists(path):
-        return {}
-    with open(path) as f:
-        return json.load(f)
+    return pavedem.read_run(run).analysis
 
 
 def sensors(run):
@@ -108,8 +113,8 @@ def sensors(run):
 def relative_rotation(run):
     """relative_rotation.csv: sensor -> [(gyration cycle, relative rotation rr_deg)], in cycle order."""
     out = {}
-    for r in rows(os.path.join(run, "relative_rotation.csv")):
-        out.setdefault(r["sensor"], []).append((int(r["gyration"]), float(r["rr_deg"])))
+    for sensor, g, rr in _table(run, "relative_rotation")[["sensor", "gyration", "rr_deg"]].itertuples(index=False):
+        out.setdefault(sensor, []).append((int(g), float(rr)))
     return {k: sorted(v) for k, v in out.items()}
 
 
@@ -117,7 +122,7 @@ def analyze(run, out, *args):
     """Runs `pavedem analyze RUN --out OUT --no-plots ARGS` unless OUT/analysis.json is there; returns OUT's
     analysis.json."""
     if not os.path.exists(os.path.join(out, "analysis.json")):
-        r = subprocess.run([pavedem(), "analyze", run, "--out", out, "--no-plots", *args], capture_output=True,
+        r = subprocess.run([pavedem_command(), "analyze", run, "--out", out, "--no-plots", *args], capture_output=True,
                            text=True)
         if r.returncode != 0:
             raise RuntimeError(f"pavedem analyze {run} failed:\n{r.stderr}")

@@ -142,7 +142,8 @@ def dask_cluster(workers=2):
 
 def check_rows_against_runs(out, rows):
     """Every row is done and holds its run's own values: summary.json and analysis.json of DIR/cases/CASE-sSEED/ read
-    here with json, its seed and varied keys in the run's summary.json and scene_used.toml."""
+    here with json, its seed in summary.json, each varied key that the row gives (and only those) a --set line of
+    the run's scene_used.toml, the speed-up the run's own (the scene's 12 where the row gives none)."""
     for r in rows:
         assert r["status"] == "done" and r["exit_code"] == "0" and r["message"] == "", r
         run = os.path.join(out, "cases", f"{r['case']}-s{r['seed']}")
@@ -158,9 +159,11 @@ def check_rows_against_runs(out, rows):
                 "stabilised_relative_rotation_deg.s": a["sensors"]["s"]["stabilised_relative_rotation_deg"]}
         for k, v in want.items():
             assert float(r[k]) == v, (r["case"], k, r[k], v)  # the table's text reads back to the same double
-        assert s["seed"] == int(r["seed"]) and g["speed_up"] == float(r["gyratory.speed_up"]), (r, s["seed"])
+        assert s["seed"] == int(r["seed"]) and g["speed_up"] == float(r["gyratory.speed_up"] or 12), (r, s["seed"])
         used = open(os.path.join(run, "scene_used.toml")).read()
-        assert f"--set gyratory.pressure={r['gyratory.pressure']}" in used, used[-300:]
+        keys = list(r)[1:list(r).index("seed")]  # the varied keys: the columns between case and seed
+        for k in keys:
+            assert (f"--set {k}={r[k]}\n" in used) == (r[k] != ""), (k, r[k], used[-300:])
         assert float(r["wall_seconds"]) > 0
 
 
@@ -283,6 +286,25 @@ def test_a_study_stopped_and_started_again_skips_the_finished_runs_and_never_mix
     for n, t in before.items():
         now = os.stat(os.path.join(out, "cases", n, "summary.json")).st_mtime_ns
         assert (now != t) == (n == changed), (n, changed)
+
+
+def test_a_run_that_fails_is_recorded_and_the_study_goes_on():
+    # The third case stops at its first sample with contacts: an overlap above max_overlap (pavedem's exit code 3).
+    study = write("failing.toml", study_text("sweep_cases", ('"gyratory.pressure" = 5e5', '"gyratory.pressure" = 5e5'
+                                                            '\n[[study.case]]\n"simulation.max_overlap" = 1e-6')))
+    out = os.path.join(TMP, "failing")
+    r = sweep(study, "--out", out, "--workers", "1", "--no-plots")
+    assert r.returncode == 3, (r.returncode, r.stderr)
+    rows = table(out)
+    assert [x["status"] for x in rows] == ["done", "done", "failed"], rows
+    check_rows_against_runs(out, rows[:2])
+    bad = rows[2]
+    log = open(os.path.join(out, "cases", "c003-s1", "pavedem.log")).read()
+    first = next(x for x in log.splitlines() if x.startswith("pavedem: simulation failed: "))
+    assert bad["exit_code"] == "3" and bad["message"] == first[len("pavedem: "):], (bad, first)
+    assert bad["simulation.max_overlap"] == "1e-06" and bad["gyratory.speed_up"] == "", bad
+    assert all(bad[k] == "" for k in OUTPUTS), bad
+    assert not os.path.exists(os.path.join(out, "cases", "c003-s1", "summary.json"))
 
 
 def test_bad_study_files_are_reported_with_file_line_and_key():
