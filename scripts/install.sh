@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake make pkg-config libeigen3-dev libfmt-dev nlohmann-json3-dev libtomlplusplus-dev libcli11-dev
-          libgtest-dev python3 python3-numpy python3-vtk9 python3-matplotlib)
+          libgtest-dev python3 python3-numpy python3-vtk9 python3-matplotlib python3-distributed python3-pandas)
 # scripts/test.sh adds what only the tests need (chromium, to open report.html in a real headless browser;
 # clang-format, for the formatting check).
 read -r -a extra <<<"${PAVEDEM_EXTRA_PACKAGES:-}"
@@ -23,3 +23,9 @@ fi
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
+# The Python package pavedem (python/pavedem: pavedem.read_run, read_sweep, and the driver of `pavedem sweep`), where
+# Debian's /usr/bin/python3 imports from (/usr/local/lib/python3.11/dist-packages).
+site=$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])')
+install -d "$site/pavedem"
+rm -f "$site/pavedem"/*.py
+install -m 644 python/pavedem/*.py "$site/pavedem/"
