@@ -188,8 +188,6 @@ Study read_study(const std::string& path) {
   }
   if (!vary.empty() && !explicit_cases.empty())
     st->error("case", "give either [[study.vary]] tables (a grid) or [[study.case]] sets, not both");
-  if (vary.empty() && explicit_cases.empty() && diag.empty())
-    st->error("", "no cases: give [[study.vary]] tables (key and values) or [[study.case]] sets of scene keys");
   st->finish();
 
   // The scene, relative to the study file.
@@ -220,7 +218,7 @@ Study read_study(const std::string& path) {
   }
   diag.throw_if_any();
 
-  if (!vary.empty()) {
+  if (explicit_cases.empty()) {  // the grid; of no vary table, one case: the scene as it is
     std::size_t n = 1;
     for (const Vary& v : vary) {
       study.keys.push_back(v.key);

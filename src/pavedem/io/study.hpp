@@ -1,7 +1,8 @@
 // Study files of `pavedem sweep` (docs/sweep.md): a scene, the keys to vary (a grid of `[[study.vary]]` tables, or
-// explicit `[[study.case]]` sets) and the replicates per case. read_study() checks the file as scene files are
-// checked (every problem with file, line and key, unknown keys with the nearest valid one) and loads the scene once
-// per case with that case's overrides, so that a key or value the scene refuses is reported at the study's line.
+// explicit `[[study.case]]` sets; neither: one case, the scene as it is) and the replicates per case. read_study()
+// checks the file as scene files are checked (every problem with file, line and key, unknown keys with the nearest
+// valid one) and loads the scene once per case with that case's overrides, so that a key or value the scene refuses
+// is reported at the study's line.
 #pragma once
 
 #include <nlohmann/json.hpp>
