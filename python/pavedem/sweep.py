@@ -75,7 +75,15 @@ def binary_version(pavedem):
     return _binary_versions[pavedem]
 
 
-def _stop_requested(event):
+def _stop_requested(event, worker, key):
+    """Whether the run should end: the sweep was stopped (its event set), or the scheduler released the task (the
+    driver's client is gone or cancelled it: the worker marks a task it is running "cancelled")."""
+    try:
+        ts = worker.state.tasks.get(key)
+        if ts is not None and ts.state == "cancelled":
+            return True
+    except Exception:  # noqa: BLE001 - a worker without that state: the event alone
+        pass
     try:
         return event.is_set()
     except Exception:  # noqa: BLE001 - the scheduler out of reach: go on; a worker that loses it ends, and the run too
@@ -90,10 +98,11 @@ def run_case(spec):
     import distributed
 
     worker = distributed.get_worker()
+    key = worker.get_current_task()
     stop = distributed.Event(spec["stop_event"], client=worker.client)
     result = {"case": spec["case"], "seed": spec["seed"], "worker": worker.address, "values": {}, "files": None,
               "exit_code": None, "message": "", "wall_seconds": None}
-    if _stop_requested(stop):
+    if _stop_requested(stop, worker, key):
         return {**result, "status": "cancelled"}
     pavedem = spec["pavedem"]
     have = binary_version(pavedem)
@@ -103,13 +112,9 @@ def run_case(spec):
     name = run_name(spec["case"], spec["seed"])
     scratch = tempfile.mkdtemp(prefix=f"pavedem-sweep-{name}-", dir=getattr(worker, "local_directory", None))
     try:
-        if spec["store"]:
-            final = os.path.join(spec["out"], "cases", name)
-            part = f"{final}.part-{uuid.uuid4().hex[:8]}"
-        else:
-            final = None
-            part = os.path.join(scratch, name)
-        os.makedirs(part)
+        # The run's folder: under DIR/cases/ where this worker sees DIR, else in its scratch folder.
+        folder = os.path.join(spec["out"], "cases", name) if spec["store"] else os.path.join(scratch, name)
+        os.makedirs(folder, exist_ok=True)
         scene = spec["scene"]
         try:
             with open(scene) as f:
@@ -120,10 +125,10 @@ def run_case(spec):
             scene = os.path.join(scratch, os.path.basename(spec["scene"]))
             with open(scene, "w") as f:
                 f.write(spec["scene_text"])
-        cmd = [pavedem, "run", scene, "--out", part, "--threads", str(spec["threads"])]
+        cmd = [pavedem, "run", scene, "--out", folder, "--overwrite", "--threads", str(spec["threads"])]
         for o in spec["overrides"]:
             cmd += ["--set", o]
-        log_path = os.path.join(part, "pavedem.log")
+        log_path = os.path.join(folder, "pavedem.log")
         t0 = time.monotonic()
         with open(log_path, "w") as log:
             proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT,
@@ -134,39 +139,35 @@ def run_case(spec):
                     break
                 except subprocess.TimeoutExpired:
                     pass
-                if _stop_requested(stop):
-                    proc.kill()
+                if _stop_requested(stop, worker, key):
+                    os.killpg(proc.pid, signal.SIGKILL)  # pavedem and its plotting child (its own session)
                     proc.wait()
-                    shutil.rmtree(part, ignore_errors=True)
+                    shutil.rmtree(folder, ignore_errors=True)
                     return {**result, "status": "cancelled"}
         wall = time.monotonic() - t0
         rc = proc.returncode
         with open(log_path, errors="replace") as f:
             log_text = f.read()
         if rc < 0 or rc == 4:
-            shutil.rmtree(part, ignore_errors=True)
+            shutil.rmtree(folder, ignore_errors=True)
             raise RuntimeError(f"pavedem run of {name} on {worker.address} was stopped by a signal "
                                f"({'signal ' + str(-rc) if rc < 0 else 'exit code 4'}): {failure_line(log_text, rc)}")
         result.update(exit_code=rc, wall_seconds=wall)
         if rc == 0:
-            summary = read_json(os.path.join(part, "summary.json"))
+            summary = read_json(os.path.join(folder, "summary.json"))
             made_by = run_version(summary)
             if made_by != spec["pavedem_version"]:
                 result.update(status="failed", message=f"run by pavedem {made_by}, not the study's "
                                                         f"{spec['pavedem_version']}")
             else:
                 result.update(status="done", values=sweep_table.run_values(
-                    summary, read_json(os.path.join(part, "analysis.json"))))
+                    summary, read_json(os.path.join(folder, "analysis.json"))))
         else:
             result.update(status="failed", message=failure_line(log_text, rc))
-        if final:
-            if os.path.exists(final):
-                shutil.rmtree(final)
-            os.rename(part, final)
-        else:
+        if not spec["store"]:
             files = {}
             for f in SMALL_FILES:
-                p = os.path.join(part, f)
+                p = os.path.join(folder, f)
                 if os.path.isfile(p) and os.path.getsize(p) <= SMALL_FILE_LIMIT:
                     with open(p, "rb") as fh:
                         files[f] = fh.read()
@@ -268,11 +269,6 @@ class Driver:
         todo = self.reconcile()
         if todo is None:
             return 2
-        if plan["store"]:  # folders of runs cut short by an earlier session's end
-            cases = os.path.join(self.out, "cases")
-            for name in os.listdir(cases):
-                if ".part-" in name:
-                    shutil.rmtree(os.path.join(cases, name), ignore_errors=True)
         self.write_table()
         total = len(plan["runs"])
         n_cases = len({r["case"] for r in plan["runs"]})

@@ -254,7 +254,8 @@ def test_a_study_stopped_and_started_again_skips_the_finished_runs_and_never_mix
     first = table(out)
     assert 1 <= len(first) < 8 and all(x["status"] == "done" for x in first), (len(first), err)
     assert not pavedem_runs(out), "runs of the stopped study go on"
-    assert not [n for n in os.listdir(os.path.join(out, "cases")) if ".part-" in n]
+    # The folders of the runs cancelled are removed: those left are the finished runs'.
+    assert sorted(os.listdir(os.path.join(out, "cases"))) == sorted(f"{x['case']}-s{x['seed']}" for x in first)
     mtime = {f"{x['case']}-s{x['seed']}": os.stat(os.path.join(out, "cases", f"{x['case']}-s{x['seed']}",
                                                                   "summary.json")).st_mtime_ns for x in first}
     # Started again: the finished runs are skipped (their folders untouched, their rows as they were).
