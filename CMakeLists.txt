@@ -33,6 +33,9 @@ execute_process(COMMAND ${PAVEDEM_REVISION_CMD})
 add_custom_target(pavedem_revision COMMAND ${PAVEDEM_REVISION_CMD} BYPRODUCTS ${PAVEDEM_REVISION} VERBATIM)
 add_library(pavedem_core STATIC ${PAVEDEM_SOURCES} ${PAVEDEM_REVISION})
 add_dependencies(pavedem_core pavedem_revision)
+# `pavedem sweep` runs the Python package of this source tree (python/pavedem) while it is there, else the installed one.
+set_source_files_properties(src/pavedem/io/sweep.cpp PROPERTIES
+  COMPILE_DEFINITIONS PAVEDEM_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 target_include_directories(pavedem_core PUBLIC src)
 # The Python scripts that draw plots, embedded in the binary so that an installed pavedem needs no data files: SRC
 # becomes the string NAME in namespace NS of the header build/generated/HEADER.
