@@ -235,13 +235,7 @@ class Driver:
                "scene_hash": p["hash"], "pavedem_version": self.version}
         self.rows[(p["case"], p["seed"])] = row
         if res.get("files") is not None:
-            folder = os.path.join(self.out, "cases", run_name(p["case"], p["seed"]))
-            if os.path.exists(folder):
-                shutil.rmtree(folder)
-            os.makedirs(folder)
-            for name, data in res["files"].items():
-                with open(os.path.join(folder, name), "wb") as f:
-                    f.write(data)
+            write_run_files(self.out, run_name(p["case"], p["seed"]), res["files"])
         self.write_table()
 
     def counts(self):
@@ -301,30 +295,75 @@ class Driver:
 
     def run_on_dask(self, dask, distributed, todo):
         plan = self.plan
+        runner = DaskRunner(plan, say)
+        code = runner.open(dask, distributed, len(todo))
+        if code:
+            return code
+        try:
+            return runner.run(todo, self.on_result, lambda: bool(self.stop_signal))
+        finally:
+            runner.close()
+
+    def on_result(self, p, res):
+        self.record(p, res)
+        done, failed = self.counts()
+        wall = f" in {res['wall_seconds']:.1f} s" if res.get("wall_seconds") is not None else ""
+        say(f"{run_name(p['case'], p['seed'])} {res['status']}{wall}"
+            + (f": {res['message']}" if res["message"] else "")
+            + f" [{done + failed} of {len(self.plan['runs'])}]")
+
+
+class DaskRunner:
+    """Runs lists of runs (dicts with case, seed, overrides, hash) as run_case() tasks on a Dask cluster: a local one
+    of plan["workers"] processes bound to 127.0.0.1, or the scheduler plan["scheduler"]. `pavedem sweep` runs its
+    whole plan in one list; `pavedem calibrate compaction` (pavedem.calibrate) one batch of candidates after another
+    on the same cluster. plan holds scheduler, workers, retries, worker_pavedem, pavedem_version, threads_per_case,
+    store, out, scene and scene_text, as sweep_plan.json has them."""
+
+    def __init__(self, plan, say_fn):
+        self.plan = plan
+        self.say = say_fn
+        self.cluster = self.client = self.stop = None
+        self.token = uuid.uuid4().hex[:12]
+        self.distributed = None
+
+    def open(self, dask, distributed, n_runs):
+        """Starts the local cluster (at most n_runs workers) or connects to the scheduler; 0, or 1 when there is
+        none."""
+        plan = self.plan
+        self.distributed = distributed
         logging.getLogger("distributed").setLevel(logging.ERROR)
-        cluster = client = None
         try:
             if plan["scheduler"]:
-                client = distributed.Client(plan["scheduler"], timeout="30s")
+                self.client = distributed.Client(plan["scheduler"], timeout="30s")
             else:
                 dask.config.set({"distributed.scheduler.allowed-failures": plan["retries"]})
-                cluster = distributed.LocalCluster(
-                    n_workers=min(plan["workers"], len(todo)), threads_per_worker=1, processes=True,
+                self.cluster = distributed.LocalCluster(
+                    n_workers=max(1, min(plan["workers"], n_runs)), threads_per_worker=1, processes=True,
                     host="127.0.0.1", dashboard_address=None, memory_limit=0, silence_logs=logging.ERROR)
-                client = distributed.Client(cluster)
+                self.client = distributed.Client(self.cluster)
         except (OSError, TimeoutError) as e:
             print(f"pavedem: error: no Dask scheduler at {plan['scheduler'] or 'the local cluster'}: {e}",
                   file=sys.stderr)
             return 1
-        token = uuid.uuid4().hex[:12]
-        stop = distributed.Event(f"pavedem-sweep-stop-{token}", client=client)
+        self.stop = distributed.Event(f"pavedem-sweep-stop-{self.token}", client=self.client)
+        return 0
+
+    def run(self, todo, on_result, stopping):
+        """Runs the runs of `todo` and calls on_result(p, res) for each that ended (done or failed; not those
+        cancelled by a stop). stopping() says whether to stop: the runs in flight are then cancelled. Returns 0, or
+        1 when the scheduler was lost."""
+        plan = self.plan
+        distributed = self.distributed
+        client, stop = self.client, self.stop
         futures = {}
         for p in todo:
             spec = {"case": p["case"], "seed": p["seed"], "overrides": p["overrides"], "scene": plan["scene"],
                     "scene_text": plan["scene_text"], "pavedem": plan["worker_pavedem"],
-                    "pavedem_version": self.version, "threads": plan["threads_per_case"], "store": plan["store"],
-                    "out": self.out, "stop_event": stop.name}
-            f = client.submit(run_case, spec, key=f"pavedem-{run_name(p['case'], p['seed'])}-{p['hash']}-{token}",
+                    "pavedem_version": plan["pavedem_version"], "threads": plan["threads_per_case"],
+                    "store": plan["store"], "out": plan["out"], "stop_event": stop.name}
+            f = client.submit(run_case, spec,
+                              key=f"pavedem-{run_name(p['case'], p['seed'])}-{p['hash']}-{self.token}",
                               retries=plan["retries"], pure=False)
             futures[f] = p
         pending = set(futures)
@@ -332,7 +371,7 @@ class Driver:
         stop_sent = None
         try:
             while pending:
-                if self.stop_signal and stop_sent is None:
+                if stopping() and stop_sent is None:
                     stop.set()
                     stop_sent = time.monotonic()
                 if stop_sent is not None and time.monotonic() - stop_sent > 30:
@@ -359,12 +398,7 @@ class Driver:
                         continue
                     if res["status"] == "cancelled":
                         continue
-                    self.record(p, res)
-                    done, failed = self.counts()
-                    wall = f" in {res['wall_seconds']:.1f} s" if res.get("wall_seconds") is not None else ""
-                    say(f"{run_name(p['case'], p['seed'])} {res['status']}{wall}"
-                        + (f": {res['message']}" if res["message"] else "")
-                        + f" [{done + failed} of {len(plan['runs'])}]")
+                    on_result(p, res)
                 if code == 1:
                     logging.getLogger("distributed").setLevel(logging.CRITICAL)  # its reconnection tracebacks
                     print(f"pavedem: error: lost the Dask scheduler {plan['scheduler']}: the table holds the runs "
@@ -372,16 +406,33 @@ class Driver:
                           file=sys.stderr)
                     break
         finally:
-            try:
-                if pending:
+            if pending:
+                try:
                     stop.set()
                     client.cancel(list(pending))
-                client.close(timeout=10)
-                if cluster is not None:
-                    cluster.close(timeout=10)
-            except Exception as e:  # noqa: BLE001 - closing a cluster that is gone
-                say(f"closing the cluster: {type(e).__name__}: {e}")
+                except Exception as e:  # noqa: BLE001 - cancelling on a cluster that is gone
+                    self.say(f"cancelling the runs in flight: {type(e).__name__}: {e}")
         return code
+
+    def close(self):
+        try:
+            if self.client is not None:
+                self.client.close(timeout=10)
+            if self.cluster is not None:
+                self.cluster.close(timeout=10)
+        except Exception as e:  # noqa: BLE001 - closing a cluster that is gone
+            self.say(f"closing the cluster: {type(e).__name__}: {e}")
+
+
+def write_run_files(out, name, files):
+    """Writes the small files a worker sent back (no shared folder) to DIR/cases/<name>/, replacing what was there."""
+    folder = os.path.join(out, "cases", name)
+    if os.path.exists(folder):
+        shutil.rmtree(folder)
+    os.makedirs(folder)
+    for fname, data in files.items():
+        with open(os.path.join(folder, fname), "wb") as f:
+            f.write(data)
 
 
 def main(argv):

@@ -115,10 +115,15 @@ int run_sweep(const SweepOptions& opt) {
   const std::string plan_path = (out / "sweep_plan.json").string();
   write_atomic(plan_path, plan.dump(2) + "\n");
 
+  return run_python_driver("pavedem.sweep", plan_path);
+}
+
+int run_python_driver(const std::string& module, const std::string& plan_path) {
   // Debian's /usr/bin/python3 (python3-distributed, python3-pandas), or $PAVEDEM_PYTHON; the package from this
   // build's source tree when it is there, else the installed one (scripts/install.sh).
   const char* env = std::getenv("PAVEDEM_PYTHON");
   const std::string python = env && *env ? env : "/usr/bin/python3";
+  std::error_code ec;
   std::string pythonpath;
   if (const std::string dir = PAVEDEM_PYTHON_DIR;
       !dir.empty() && fs::exists(fs::path(dir) / "pavedem" / "sweep.py", ec)) {
@@ -135,12 +140,12 @@ int run_sweep(const SweepOptions& opt) {
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(1);
     if (!pythonpath.empty()) ::setenv("PYTHONPATH", pythonpath.c_str(), 1);
-    const char* argv[] = {python.c_str(), "-m", "pavedem.sweep", plan_path.c_str(), nullptr};
+    const char* argv[] = {python.c_str(), "-m", module.c_str(), plan_path.c_str(), nullptr};
     ::execv(python.c_str(), const_cast<char* const*>(argv));
     std::fprintf(stderr,
-                 "pavedem: error: cannot run %s (the sweep needs Debian's python3 with python3-distributed "
+                 "pavedem: error: cannot run %s (%s needs Debian's python3 with python3-distributed "
                  "and python3-pandas, or $PAVEDEM_PYTHON): %s\n",
-                 python.c_str(), std::strerror(errno));
+                 python.c_str(), module.c_str(), std::strerror(errno));
     ::_exit(1);
   }
   return wait_for_driver(pid);

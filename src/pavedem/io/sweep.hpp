@@ -28,3 +28,12 @@ struct SweepOptions {
 int run_sweep(const SweepOptions& opt);
 
 }  // namespace pavedem::io
+
+namespace pavedem::io {
+
+/// Runs the Python driver `python3 -m MODULE PLAN` (Debian's /usr/bin/python3 or $PAVEDEM_PYTHON, the package
+/// pavedem of this source tree while it is there, else the installed one) in a process group of its own, hands it
+/// SIGINT/SIGTERM once, and returns its exit code (0, 2, 3 or 4; 1 for anything else).
+int run_python_driver(const std::string& module, const std::string& plan_path);
+
+}  // namespace pavedem::io
