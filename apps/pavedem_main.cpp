@@ -2,6 +2,8 @@
 // `pavedem analyze [RUN_DIR] [--sensor-file LAB.csv]`, `pavedem sweep STUDY.toml`. Without a scene, `run` and `check`
 // take the built-in default (examples/default.toml, compiled in: a gyratory specimen with two sensors).
 // `pavedem calibrate modulus DATA.csv --temperature T --out DIR`: Burger's constants from a dynamic-modulus test.
+// `pavedem calibrate compaction --lab LAB.csv --scene SCENE.toml --param KEY=LO:HI ... --out DIR`: scene keys fitted
+// to a lab gyratory compaction curve, the candidates run on Dask as a sweep's runs.
 // Exit codes: 0 success, 2 bad input, 3 the simulation failed, 4 interrupted (checkpoint written), 5 a calibration's
 // fit did not converge, 1 any other error; for `sweep`, 3 some of its runs failed, 4 stopped (its table holds the
 // runs finished).
@@ -10,6 +12,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 
+#include "pavedem/calibration/compaction.hpp"
 #include "pavedem/calibration/fit.hpp"
 #include "pavedem/calibration/modulus_outputs.hpp"
 #include "pavedem/core/version.hpp"
@@ -132,6 +135,43 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   cal_modulus->add_flag("--no-plots", cal_no_plots, "JSON, TOML and CSV only: no PNG plots");
 
+  pavedem::calibration::CalibrateCompactionOptions kopt;
+  bool kal_no_plots = false;
+  CLI::App* cal_compaction = calibrate->add_subcommand(
+      "compaction",
+      "scene keys fitted to a lab gyratory compaction curve: sensitivity study, then a bounded optimiser on Dask");
+  cal_compaction->add_option("--lab", kopt.lab, "lab SGC file: CSV gyration,gmm_percent (or height_mm)[,weight]")
+      ->required();
+  cal_compaction->add_option("--scene", kopt.scene, "the gyratory scene whose keys are calibrated")->required();
+  cal_compaction
+      ->add_option("--param", kopt.params, "KEY=LO:HI: a scene key as --set takes it and its bounds (repeatable)")
+      ->required()
+      ->take_all();
+  cal_compaction->add_option("--out", kopt.out_dir, "calibration folder (calibration.json, calibrated.toml, plots)")
+      ->required();
+  cal_compaction->add_option("--replicates", kopt.replicates, "runs per candidate, seeds 1..N (3)")
+      ->check(CLI::Range(2, 1000));
+  cal_compaction->add_option("--budget", kopt.budget, "the optimiser's evaluations after the sensitivity study (12)")
+      ->check(CLI::Range(0, 10000));
+  cal_compaction->add_option("--batch", kopt.batch, "candidates proposed and run together (default: workers, >= 2)")
+      ->check(CLI::Range(1, 1000));
+  cal_compaction->add_option("--method", kopt.method, "optimiser: tpe (Optuna's TPE, default) or random");
+  cal_compaction->add_option("--optimiser-seed", kopt.optimiser_seed, "the optimiser's random seed (1)");
+  cal_compaction
+      ->add_option("--workers", kopt.workers, "worker processes of the local cluster (default: cores / threads)")
+      ->check(CLI::Range(1, 4096));
+  cal_compaction->add_option("--threads-per-case", kopt.threads_per_case, "pavedem run --threads of each run (1)")
+      ->check(CLI::Range(1, 1024));
+  cal_compaction
+      ->add_option("--scheduler", kopt.scheduler, "a running Dask scheduler, tcp://HOST:PORT (default: local)")
+      ->excludes("--workers");
+  cal_compaction->add_flag("--store", kopt.store, "with --scheduler: the workers see DIR (a shared file system)");
+  cal_compaction->add_option("--retries", kopt.retries, "reruns of a run whose worker died (2)")
+      ->check(CLI::Range(0, 100));
+  cal_compaction->add_option("--worker-pavedem", kopt.worker_pavedem,
+                             "the pavedem binary on the workers (default: this one)");
+  cal_compaction->add_flag("--no-plots", kal_no_plots, "no DIR/plots/*.png");
+
   pavedem::io::SweepOptions sweep_opt;
   bool sweep_no_plots = false;
   CLI::App* sweep =
@@ -220,6 +260,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "pavedem: analysis warning: %s\n", e.what());
       }
     };
+    if (cal_compaction->parsed()) {
+      kopt.plots = !kal_no_plots;
+      return pavedem::calibration::calibrate_compaction(kopt);
+    }
     if (sweep->parsed()) {
       sweep_opt.plots = !sweep_no_plots;
       return pavedem::io::run_sweep(sweep_opt);
