@@ -3,9 +3,12 @@ check; one line per check, then "N passed, M failed"; the exit status is non-zer
 folder is removed when all passed and kept (and named) otherwise. The one reader of the scene fixtures of
 tests/data/scenes/ (scene_text, scene_path) and the study fixtures of tests/data/studies/ (study_text). And the signal
 tests' way of stopping a run at a known point (stop_when, signal_at). How a test runs the binary (pavedem, run_once).
+A Dask cluster on 127.0.0.1 for the tests of `pavedem sweep` and `pavedem calibrate compaction` (dask_cluster).
 """
+import contextlib
 import os
 import shutil
+import socket
 import signal
 import subprocess
 import sys
@@ -161,3 +164,50 @@ def run_tests(namespace, tmp, binary):
         shutil.rmtree(tmp, ignore_errors=True)
     print(f"{passed} passed, {failed} failed")
     return 1 if failed else 0
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@contextlib.contextmanager
+def dask_cluster(tmp, env, workers=2):
+    """A Dask scheduler and `workers` workers (one thread each, with a nanny) on 127.0.0.1, as `dask scheduler` and
+    `dask worker` start them on a cluster's hosts; each ends within 300 s by itself and is stopped by its PID at the
+    end. `tmp`: the test's temporary folder (logs, the workers' space); `env`: their environment. Yields (address, a
+    client of the test's own)."""
+    import distributed
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    procs = []
+    log = open(os.path.join(tmp, f"dask_{port}.log"), "w")
+    client = None
+    try:
+        procs.append(subprocess.Popen(
+            [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", str(port),
+             "--no-dashboard", "--idle-timeout", "300"], stdout=log, stderr=log, env=env, start_new_session=True))
+        for i in range(workers):
+            space = os.path.join(tmp, f"worker_space_{port}_{i}")
+            os.makedirs(space)
+            procs.append(subprocess.Popen(
+                [sys.executable, "-m", "distributed.cli.dask_worker", address, "--host", "127.0.0.1", "--nthreads",
+                 "1", "--no-dashboard", "--memory-limit", "0", "--lifetime", "300s", "--local-directory", space],
+                stdout=log, stderr=log, env=env, start_new_session=True))
+        client = distributed.Client(address, timeout="60s")
+        client.wait_for_workers(workers, timeout=60)
+        yield address, client
+    finally:
+        if client is not None:
+            client.close()
+        for p in reversed(procs):
+            if p.poll() is None:
+                os.kill(p.pid, signal.SIGTERM)
+        for p in reversed(procs):
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                os.kill(p.pid, signal.SIGKILL)
+                p.wait()
+        log.close()

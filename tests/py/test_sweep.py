@@ -8,18 +8,17 @@ read_run and read_sweep on real folders.
 Run by CTest with Debian's /usr/bin/python3; skipped (exit 77) only where python3-distributed is not installed.
 Environment: PAVEDEM = the built binary, PAVEDEM_SOURCE_DIR = the source tree. Ends with "N passed, M failed".
 """
-import contextlib
 import csv
 import json
 import os
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
 import time
 
 from harness import complete_rows, run_tests, scene_path, study_text  # tests/py/harness.py
+from harness import dask_cluster as harness_dask_cluster
 
 PAVEDEM = os.environ.get("PAVEDEM", "")
 SOURCE = os.environ.get("PAVEDEM_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -95,49 +94,9 @@ def ended(pid, timeout=10):
     return False
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-@contextlib.contextmanager
 def dask_cluster(workers=2):
-    """A Dask scheduler and `workers` workers (one thread each, with a nanny) on 127.0.0.1, as `dask scheduler` and
-    `dask worker` start them on a cluster's hosts; each ends within 300 s by itself and is stopped by its PID at the
-    end. Yields (address, a client of the test's own)."""
-    port = free_port()
-    address = f"tcp://127.0.0.1:{port}"
-    procs = []
-    log = open(os.path.join(TMP, f"dask_{port}.log"), "w")
-    client = None
-    try:
-        procs.append(subprocess.Popen(
-            [sys.executable, "-m", "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", str(port),
-             "--no-dashboard", "--idle-timeout", "300"], stdout=log, stderr=log, env=ENV, start_new_session=True))
-        for i in range(workers):
-            space = os.path.join(TMP, f"worker_space_{port}_{i}")
-            os.makedirs(space)
-            procs.append(subprocess.Popen(
-                [sys.executable, "-m", "distributed.cli.dask_worker", address, "--host", "127.0.0.1", "--nthreads",
-                 "1", "--no-dashboard", "--memory-limit", "0", "--lifetime", "300s", "--local-directory", space],
-                stdout=log, stderr=log, env=ENV, start_new_session=True))
-        client = distributed.Client(address, timeout="60s")
-        client.wait_for_workers(workers, timeout=60)
-        yield address, client
-    finally:
-        if client is not None:
-            client.close()
-        for p in reversed(procs):
-            if p.poll() is None:
-                os.kill(p.pid, signal.SIGTERM)
-        for p in reversed(procs):
-            try:
-                p.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                os.kill(p.pid, signal.SIGKILL)
-                p.wait()
-        log.close()
+    """A Dask scheduler and `workers` workers on 127.0.0.1 (harness.dask_cluster)."""
+    return harness_dask_cluster(TMP, ENV, workers)
 
 
 def check_rows_against_runs(out, rows):
