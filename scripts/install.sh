@@ -26,7 +26,8 @@ fi
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
 # The Python package pavedem (python/pavedem: pavedem.read_run, read_sweep, the drivers of `pavedem sweep` and
-# `pavedem calibrate compaction`), where Debian's /usr/bin/python3 imports from (/usr/local/lib/python3.11/dist-packages).
+# `pavedem calibrate compaction`), where Debian's /usr/bin/python3 imports from
+# (/usr/local/lib/python3.11/dist-packages).
 site=$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])')
 install -d "$site/pavedem"
 rm -f "$site/pavedem"/*.py
