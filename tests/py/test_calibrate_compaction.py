@@ -72,7 +72,8 @@ def make_lab():
                               stderr=subprocess.DEVNULL, env=ENV) for s in LAB_SEEDS]
     assert all(p.wait(timeout=300) == 0 for p in procs)
     curves = [gmm_curve(os.path.join(TMP, f"lab-s{s}")) for s in LAB_SEEDS]
-    lines = ["# twin lab curve: sweep_specimen.toml at its own values, mean of seeds 101 and 102", "gyration,gmm_percent"]
+    lines = ["# twin lab curve: sweep_specimen.toml at its own values, mean of seeds 101 and 102",
+             "gyration,gmm_percent"]
     lines += [f"{g},{sum(c[g] for c in curves) / len(curves)!r}" for g in range(4)]
     return write("lab.csv", "\n".join(lines) + "\n")
 

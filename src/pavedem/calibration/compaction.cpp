@@ -169,8 +169,8 @@ CompactionLab parse_compaction_lab(const std::string& text, const std::string& s
   for (const double w : lab.weights) wsum += w;
   if (!(wsum > 0.0)) throw InputError(fmt::format("{}: every weight is 0", source));
   if (lab.gyrations.back() < 1)
-    throw InputError(fmt::format("{}:{}: the last gyration is 0: a curve needs gyrations >= 1", source,
-                                 lab.lines.back()));
+    throw InputError(
+        fmt::format("{}:{}: the last gyration is 0: a curve needs gyrations >= 1", source, lab.lines.back()));
   return lab;
 }
 
@@ -179,8 +179,7 @@ CompactionParam parse_compaction_param(const std::string& arg) {
   p.arg = arg;
   const std::string form = "KEY=LO:HI, a scene key as --set takes it and its bounds";
   const auto eq = arg.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError(fmt::format("--param {}: not of the form {}", arg, form));
+  if (eq == std::string::npos || eq == 0) throw InputError(fmt::format("--param {}: not of the form {}", arg, form));
   p.key = trim(arg.substr(0, eq));
   const std::string range = arg.substr(eq + 1);
   const auto colon = range.find(':');
@@ -190,9 +189,10 @@ CompactionParam parse_compaction_param(const std::string& arg) {
   if (!parse_number(hi, p.hi)) throw InputError(fmt::format("--param {}: HI '{}' is not a finite number", arg, hi));
   if (!(p.lo < p.hi)) throw InputError(fmt::format("--param {}: LO must be < HI", arg));
   if (p.key == "simulation.seed" || p.key == "gyratory.gyrations")
-    throw InputError(fmt::format("--param {}: {} is set by the calibration itself (the replicates' seeds, the lab "
-                                 "file's last gyration)",
-                                 arg, p.key));
+    throw InputError(
+        fmt::format("--param {}: {} is set by the calibration itself (the replicates' seeds, the lab "
+                    "file's last gyration)",
+                    arg, p.key));
   return p;
 }
 
@@ -223,9 +223,10 @@ int calibrate_compaction(const CalibrateCompactionOptions& opt) {
       // load_scene below reports it with line and column
     }
     if (!root.empty() && !root.contains("gyratory"))
-      throw InputError(fmt::format("{}: not a gyratory scene (no [gyratory] table): pavedem calibrate compaction "
-                                   "fits a gyratory compaction curve",
-                                   opt.scene));
+      throw InputError(
+          fmt::format("{}: not a gyratory scene (no [gyratory] table): pavedem calibrate compaction "
+                      "fits a gyratory compaction curve",
+                      opt.scene));
   }
   const std::string gyr = fmt::format("gyratory.gyrations={}", lab.gyrations.back());
   io::load_scene(opt.scene, {gyr});  // the scene itself, with the lab's gyrations
@@ -234,8 +235,7 @@ int calibrate_compaction(const CalibrateCompactionOptions& opt) {
       try {
         io::load_scene(opt.scene, {gyr, p.key + "=" + toml_float(v)});
       } catch (const InputError& e) {
-        throw InputError(fmt::format("--param {}: the scene refuses {}={}: {}", p.arg, p.key, toml_float(v),
-                                     e.what()));
+        throw InputError(fmt::format("--param {}: the scene refuses {}={}: {}", p.arg, p.key, toml_float(v), e.what()));
       }
     }
   }
@@ -250,11 +250,12 @@ int calibrate_compaction(const CalibrateCompactionOptions& opt) {
       opt.workers > 0 ? opt.workers : std::max(1, static_cast<int>(cores) / std::max(1, opt.threads_per_case));
   json jparams = json::array();
   for (const CompactionParam& p : params) jparams.push_back({{"key", p.key}, {"lo", p.lo}, {"hi", p.hi}});
-  const json plan = {{"lab", {{"source", fs::absolute(opt.lab).lexically_normal().string()},
-                              {"quantity", lab.quantity},
-                              {"gyrations", lab.gyrations},
-                              {"values", lab.values},
-                              {"weights", lab.weights}}},
+  const json plan = {{"lab",
+                      {{"source", fs::absolute(opt.lab).lexically_normal().string()},
+                       {"quantity", lab.quantity},
+                       {"gyrations", lab.gyrations},
+                       {"values", lab.values},
+                       {"weights", lab.weights}}},
                      {"scene", fs::absolute(opt.scene).lexically_normal().string()},
                      {"scene_text", text},
                      {"params", jparams},
