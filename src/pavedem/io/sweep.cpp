@@ -128,7 +128,8 @@ int run_python_driver(const std::string& module, const std::string& plan_path) {
   if (const std::string dir = PAVEDEM_PYTHON_DIR;
       !dir.empty() && fs::exists(fs::path(dir) / "pavedem" / "sweep.py", ec)) {
     const char* old = std::getenv("PYTHONPATH");
-    pythonpath = dir + (old && *old ? ":" + std::string(old) : "");
+    pythonpath = dir;
+    if (old && *old) pythonpath.append(":").append(old);
   }
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
