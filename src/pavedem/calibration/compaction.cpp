@@ -5,16 +5,14 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "pavedem/core/files.hpp"
+#include "pavedem/calibration/cells.hpp"
 #include "pavedem/core/types.hpp"
-#include "pavedem/core/version.hpp"
 #include "pavedem/io/readers.hpp"
 #include "pavedem/io/scene.hpp"
 #include "pavedem/io/study.hpp"
@@ -24,47 +22,6 @@ namespace pavedem::calibration {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-namespace {
-
-constexpr std::size_t kMaxErrors = 20;  // errors listed in one message; the rest are counted
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::size_t at = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', at);
-    cells.push_back(trim(line.substr(at, comma == std::string::npos ? std::string::npos : comma - at)));
-    if (comma == std::string::npos) break;
-    at = comma + 1;
-  }
-  return cells;
-}
-
-bool parse_number(const std::string& cell, double& x) {
-  if (cell.empty()) return false;
-  const char* b = cell.data() + (cell[0] == '+' ? 1 : 0);
-  const char* e = cell.data() + cell.size();
-  const auto [ptr, ec] = std::from_chars(b, e, x);
-  return ec == std::errc() && ptr == e && std::isfinite(x);
-}
-
-std::string read_text(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the {}", path, what));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-}  // namespace
 
 CompactionLab read_compaction_lab(const std::string& path) {
   return parse_compaction_lab(read_text(path, "lab compaction file"), path);
@@ -244,38 +201,29 @@ int calibrate_compaction(const CalibrateCompactionOptions& opt) {
   std::error_code ec;
   fs::create_directories(out / "cases", ec);
   if (ec) throw InputError(fmt::format("cannot create the calibration folder {}: {}", out.string(), ec.message()));
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const int workers =
-      opt.workers > 0 ? opt.workers : std::max(1, static_cast<int>(cores) / std::max(1, opt.threads_per_case));
+  const json runner = io::runner_plan(opt.workers, opt.threads_per_case, opt.scheduler, opt.store, opt.retries,
+                                      opt.worker_pavedem, opt.plots);
+  const int workers = runner["workers"].get<int>();
   json jparams = json::array();
   for (const CompactionParam& p : params) jparams.push_back({{"key", p.key}, {"lo", p.lo}, {"hi", p.hi}});
-  const json plan = {{"lab",
-                      {{"source", fs::absolute(opt.lab).lexically_normal().string()},
-                       {"quantity", lab.quantity},
-                       {"gyrations", lab.gyrations},
-                       {"values", lab.values},
-                       {"weights", lab.weights}}},
-                     {"scene", fs::absolute(opt.scene).lexically_normal().string()},
-                     {"scene_text", text},
-                     {"params", jparams},
-                     {"fixed_overrides", {gyr}},
-                     {"base_hash", io::scene_hash(text, opt.scene, {gyr})},
-                     {"replicates", opt.replicates},
-                     {"budget", opt.budget},
-                     {"batch", opt.batch > 0 ? opt.batch : std::max(2, workers)},
-                     {"method", opt.method},
-                     {"optimiser_seed", opt.optimiser_seed},
-                     {"out", out.string()},
-                     {"pavedem", self.string()},
-                     {"worker_pavedem", opt.worker_pavedem.empty() ? self.string() : opt.worker_pavedem},
-                     {"pavedem_version", version_line()},
-                     {"workers", workers},
-                     {"threads_per_case", opt.threads_per_case},
-                     {"scheduler", opt.scheduler},
-                     {"store", opt.store || opt.scheduler.empty()},
-                     {"retries", opt.retries},
-                     {"plots", opt.plots}};
+  json plan = {{"lab",
+                {{"source", fs::absolute(opt.lab).lexically_normal().string()},
+                 {"quantity", lab.quantity},
+                 {"gyrations", lab.gyrations},
+                 {"values", lab.values},
+                 {"weights", lab.weights}}},
+               {"scene", fs::absolute(opt.scene).lexically_normal().string()},
+               {"scene_text", text},
+               {"params", jparams},
+               {"fixed_overrides", {gyr}},
+               {"base_hash", io::scene_hash(text, opt.scene, {gyr})},
+               {"replicates", opt.replicates},
+               {"budget", opt.budget},
+               {"batch", opt.batch > 0 ? opt.batch : std::max(2, workers)},
+               {"method", opt.method},
+               {"optimiser_seed", opt.optimiser_seed},
+               {"out", out.string()}};
+  plan.update(runner);
   const std::string plan_path = (out / "calibration_plan.json").string();
   write_atomic(plan_path, plan.dump(2) + "\n");
   const int code = io::run_python_driver("pavedem.calibrate", plan_path);

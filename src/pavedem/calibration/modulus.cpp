@@ -5,7 +5,6 @@
 #include <glog/logging.h>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -14,6 +13,7 @@
 #include <sstream>
 
 #include "pavedem/calibration/fit.hpp"
+#include "pavedem/calibration/cells.hpp"
 #include "pavedem/core/types.hpp"
 
 namespace pavedem::calibration {
@@ -23,36 +23,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLn10 = 2.30258509299404568402;
 constexpr double kDegree = kPi / 180.0;
-constexpr std::size_t kMaxErrors = 20;  // errors listed in one message; the rest are counted
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> split_cells(const std::string& line) {
-  std::vector<std::string> cells;
-  std::size_t at = 0;
-  for (;;) {
-    const std::size_t comma = line.find(',', at);
-    cells.push_back(trim(line.substr(at, comma == std::string::npos ? std::string::npos : comma - at)));
-    if (comma == std::string::npos) break;
-    at = comma + 1;
-  }
-  return cells;
-}
-
-/// The cell as a finite number, the whole cell being one.
-bool parse_number(const std::string& cell, double& x) {
-  if (cell.empty()) return false;
-  const char* b = cell.data() + (cell[0] == '+' ? 1 : 0);
-  const char* e = cell.data() + cell.size();
-  const auto [ptr, ec] = std::from_chars(b, e, x);
-  return ec == std::errc() && ptr == e && std::isfinite(x);
-}
-
 /// What is wrong with value `v` of column k of kModulusColumns, or "" when it is physical.
 std::string value_problem(int k, double v) {
   switch (k) {
@@ -261,11 +231,7 @@ double sq(double x) { return x * x; }
 // ---- the file --------------------------------------------------------------------------------------------------
 
 ModulusData read_modulus_csv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open the dynamic-modulus file", path));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_modulus_csv(ss.str(), path);
+  return parse_modulus_csv(read_text(path, "dynamic-modulus file"), path);
 }
 
 ModulusData parse_modulus_csv(const std::string& text, const std::string& source) {

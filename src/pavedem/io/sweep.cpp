@@ -91,31 +91,37 @@ int run_sweep(const SweepOptions& opt) {
   std::error_code ec;
   fs::create_directories(out / "cases", ec);
   if (ec) throw InputError(fmt::format("cannot create the sweep folder {}: {}", out.string(), ec.message()));
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const int workers =
-      opt.workers > 0 ? opt.workers : std::max(1, static_cast<int>(cores) / std::max(1, opt.threads_per_case));
-  const json plan = {{"study", fs::absolute(opt.study).lexically_normal().string()},
-                     {"scene", fs::absolute(study.scene).lexically_normal().string()},
-                     {"scene_text", text},
-                     {"keys", study.keys},
-                     {"replicates", study.replicates},
-                     {"runs", runs},
-                     {"out", out.string()},
-                     {"pavedem", self.string()},
-                     {"worker_pavedem", opt.worker_pavedem.empty() ? self.string() : opt.worker_pavedem},
-                     {"pavedem_version", version_line()},
-                     {"workers", workers},
-                     {"threads_per_case", opt.threads_per_case},
-                     {"scheduler", opt.scheduler},
-                     {"store", opt.store || opt.scheduler.empty()},
-                     {"retries", opt.retries},
-                     {"rerun_changed", opt.rerun_changed},
-                     {"plots", opt.plots}};
+  json plan = {{"study", fs::absolute(opt.study).lexically_normal().string()},
+               {"scene", fs::absolute(study.scene).lexically_normal().string()},
+               {"scene_text", text},
+               {"keys", study.keys},
+               {"replicates", study.replicates},
+               {"runs", runs},
+               {"out", out.string()},
+               {"rerun_changed", opt.rerun_changed}};
+  plan.update(runner_plan(opt.workers, opt.threads_per_case, opt.scheduler, opt.store, opt.retries, opt.worker_pavedem,
+                          opt.plots));
   const std::string plan_path = (out / "sweep_plan.json").string();
   write_atomic(plan_path, plan.dump(2) + "\n");
 
   return run_python_driver("pavedem.sweep", plan_path);
+}
+
+json runner_plan(int workers, int threads_per_case, const std::string& scheduler, bool store, int retries,
+                 const std::string& worker_pavedem, bool plots) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  if (workers <= 0) workers = std::max(1, static_cast<int>(cores) / std::max(1, threads_per_case));
+  return {{"pavedem", self.string()},
+          {"worker_pavedem", worker_pavedem.empty() ? self.string() : worker_pavedem},
+          {"pavedem_version", version_line()},
+          {"workers", workers},
+          {"threads_per_case", threads_per_case},
+          {"scheduler", scheduler},
+          {"store", store || scheduler.empty()},
+          {"retries", retries},
+          {"plots", plots}};
 }
 
 int run_python_driver(const std::string& module, const std::string& plan_path) {

@@ -4,6 +4,8 @@
 // writes DIR/sweep.csv. This process waits for the driver and hands it SIGINT/SIGTERM.
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 
 namespace pavedem::io {
@@ -35,5 +37,12 @@ namespace pavedem::io {
 /// pavedem of this source tree while it is there, else the installed one) in a process group of its own, hands it
 /// SIGINT/SIGTERM once, and returns its exit code (0, 2, 3 or 4; 1 for anything else).
 int run_python_driver(const std::string& module, const std::string& plan_path);
+
+/// The entries of a driver's plan that the Python package's Dask runner reads (pavedem.sweep.DaskRunner): this
+/// binary (`pavedem`) and the workers' (`worker_pavedem`, empty: this one), the version line, the local cluster's
+/// `workers` (0: cores / threads_per_case), `threads_per_case`, the `scheduler` (empty: a local cluster), `store`
+/// (true with a local cluster), `retries` and `plots`.
+nlohmann::json runner_plan(int workers, int threads_per_case, const std::string& scheduler, bool store, int retries,
+                           const std::string& worker_pavedem, bool plots);
 
 }  // namespace pavedem::io

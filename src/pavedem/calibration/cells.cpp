@@ -1,0 +1,49 @@
+#include "pavedem/calibration/cells.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "pavedem/core/types.hpp"
+
+namespace pavedem::calibration {
+
+std::string read_text(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: cannot open the {}", path, what));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(" \t\r");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> split_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', at);
+    cells.push_back(trim(line.substr(at, comma == std::string::npos ? std::string::npos : comma - at)));
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  return cells;
+}
+
+bool parse_number(const std::string& cell, double& x) {
+  if (cell.empty()) return false;
+  const char* b = cell.data() + (cell[0] == '+' ? 1 : 0);
+  const char* e = cell.data() + cell.size();
+  const auto [ptr, ec] = std::from_chars(b, e, x);
+  return ec == std::errc() && ptr == e && std::isfinite(x);
+}
+
+}  // namespace pavedem::calibration
