@@ -340,7 +340,9 @@ class DaskRunner:
                 dask.config.set({"distributed.scheduler.allowed-failures": plan["retries"]})
                 self.cluster = distributed.LocalCluster(
                     n_workers=max(1, min(plan["workers"], n_runs)), threads_per_worker=1, processes=True,
-                    host="127.0.0.1", dashboard_address=None, memory_limit=0, silence_logs=logging.ERROR)
+                    host="127.0.0.1", memory_limit=0, silence_logs=logging.ERROR,
+                    # every server on the loopback only (Dask's dashboards bind all interfaces unless told)
+                    dashboard_address="127.0.0.1:0", worker_dashboard_address="127.0.0.1:0")
                 self.client = distributed.Client(self.cluster)
         except (OSError, TimeoutError) as e:
             print(f"pavedem: error: no Dask scheduler at {plan['scheduler'] or 'the local cluster'}: {e}",

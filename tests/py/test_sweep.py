@@ -297,6 +297,63 @@ def test_bad_study_files_are_reported_with_file_line_and_key():
         ["gyratory.speed_up=12", "gyratory.pressure=500000.0", "simulation.seed=1"]], lines
 
 
+def listening_addresses(pids):
+    """The local addresses of the TCP sockets that the processes PIDS listen on (from /proc: IPv4 and IPv6)."""
+    inodes = set()
+    for pid in pids:
+        try:
+            for fd in os.listdir(f"/proc/{pid}/fd"):
+                link = os.readlink(f"/proc/{pid}/fd/{fd}")
+                if link.startswith("socket:["):
+                    inodes.add(link[8:-1])
+        except OSError:
+            continue  # a process that ended meanwhile
+    out = []
+    for table, width in (("/proc/net/tcp", 8), ("/proc/net/tcp6", 32)):
+        with open(table) as f:
+            for line in f.readlines()[1:]:
+                cells = line.split()
+                if cells[3] == "0A" and cells[9] in inodes:  # state LISTEN
+                    out.append(cells[1].split(":")[0][:width])
+    return out
+
+
+def descendants(pid):
+    """PID and every process below it."""
+    children = {}
+    for name in os.listdir("/proc"):
+        if name.isdigit():
+            try:
+                with open(f"/proc/{name}/stat") as f:
+                    ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+                children.setdefault(ppid, []).append(int(name))
+            except (OSError, IndexError, ValueError):
+                continue
+    todo, seen = [pid], []
+    while todo:
+        p = todo.pop()
+        seen.append(p)
+        todo.extend(children.get(p, []))
+    return seen
+
+
+def test_the_local_cluster_listens_on_the_loopback_only():
+    import dask
+    import distributed
+    from pavedem.sweep import DaskRunner
+    plan = {"scheduler": "", "workers": 2, "retries": 0}
+    runner = DaskRunner(plan, lambda m: None)
+    assert runner.open(dask, distributed, 2) == 0
+    try:
+        runner.client.wait_for_workers(2, timeout=60)
+        addresses = listening_addresses(descendants(os.getpid()))
+        assert len(addresses) >= 3, addresses  # the scheduler and two workers at least
+        loopback = {"0100007F", "00000000000000000000000001000000"}  # 127.0.0.1 and ::1 as /proc writes them
+        assert set(addresses) <= loopback, f"listening beyond the loopback: {addresses}"
+    finally:
+        runner.close()
+
+
 def test_read_run_gives_a_run_folders_tables_and_dicts():
     out = os.path.join(TMP, "run")
     r = subprocess.run([PAVEDEM, "run", scene_path("sweep_specimen"), "--out", out, "--threads", "1"],
