@@ -2,12 +2,15 @@
 // that tells a run done before from one to do. The sweep itself runs on Dask: tests/py/test_sweep.py.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "pavedem/io/study.hpp"
 #include "util.hpp"
 
 namespace pavedem {
+
+namespace fs = std::filesystem;
 namespace {
 
 const std::string kStudies = std::string(PAVEDEM_SOURCE_DIR) + "/tests/data/studies/";
@@ -56,6 +59,29 @@ TEST(Study, TheSceneHashIsOfTheSceneAsReadNotOfItsLayout) {
   EXPECT_NE(io::scene_hash(text, kScene, {"gyratory.speed_up=16", "simulation.seed=2"}), h);
   EXPECT_NE(io::scene_hash(text, kScene, {"gyratory.speed_up=16.5", "simulation.seed=1"}), h);
   EXPECT_NE(io::scene_hash(text, kScene, {"gyratory.speed_up=16", "simulation.seed=1", "output.every=0.02"}), h);
+}
+
+TEST(Study, AFileTheSceneNamesIsInTheHashByItsContents) {
+  // A scene reading a sphere file (relative to the scene's folder): editing the file is another run; moving the
+  // scene and its file elsewhere, or rewriting the file with the same bytes, is not.
+  const fs::path dir = test::fresh_test_folder("pavedem_study_hash");
+  const std::string scene =
+      "[simulation]\nduration = 0.01\n[[material]]\nname = \"glass\"\ndensity = 2500\n"
+      "youngs_modulus = 1e8\npoisson_ratio = 0.25\n[[interaction]]\nmaterials = [\"glass\", "
+      "\"glass\"]\nmodel = \"linear\"\nnormal_stiffness = 1e4\nrestitution = 0.5\n"
+      "[[spheres_from_file]]\npath = \"beads.xyz\"\nmaterial = \"glass\"\nradius = 0.001\n";
+  const std::string path = test::write_file(dir, "scene.toml", scene);
+  test::write_file(dir, "beads.xyz", "0 0 0.01\n0 0 0.02\n");
+  const std::string h = io::scene_hash(scene, path, {});
+  EXPECT_EQ(io::scene_hash(scene, path, {}), h);
+  test::write_file(dir, "beads.xyz", "0 0 0.01\n0 0 0.02\n");
+  EXPECT_EQ(io::scene_hash(scene, path, {}), h);
+  const std::string moved = test::write_file(dir / "elsewhere", "scene.toml", scene);
+  test::write_file(dir / "elsewhere", "beads.xyz", "0 0 0.01\n0 0 0.02\n");
+  EXPECT_EQ(io::scene_hash(scene, moved, {}), h);
+  test::write_file(dir, "beads.xyz", "0 0 0.01\n0 0 0.03\n");
+  EXPECT_NE(io::scene_hash(scene, path, {}), h);
+  fs::remove_all(dir);
 }
 
 }  // namespace

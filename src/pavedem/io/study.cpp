@@ -290,14 +290,45 @@ Study read_study(const std::string& path) {
   return study;
 }
 
+namespace {
+
+/// Every string value of `node` (tables and arrays walked in their order) that names a regular file, relative
+/// paths taken from `base`: the files a scene reads (sphere files, lab files).
+void named_files(const toml::node& node, const fs::path& base, std::vector<std::pair<std::string, fs::path>>& out) {
+  if (const toml::table* t = node.as_table()) {
+    for (const auto& [k, v] : *t) named_files(v, base, out);
+  } else if (const toml::array* a = node.as_array()) {
+    for (const toml::node& v : *a) named_files(v, base, out);
+  } else if (const auto* s = node.as_string()) {
+    const std::string& name = s->get();
+    if (name.empty() || name.size() > 4096) return;
+    const fs::path p = fs::path(name).is_absolute() ? fs::path(name) : base / name;
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) out.emplace_back(name, p);
+  }
+}
+
+void fnv1a(std::uint64_t& h, const std::string& bytes) {
+  for (const unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+}
+
+}  // namespace
+
 std::string scene_hash(const std::string& text, const std::string& path, const std::vector<std::string>& overrides) {
   toml::table root = toml::parse(text, path);
   for (const std::string& o : overrides) detail::apply_override(root, o);
-  const std::string canonical = version_line() + "\n" + toml_text(root);
   std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bits
-  for (const unsigned char c : canonical) {
-    h ^= c;
-    h *= 1099511628211ull;
+  fnv1a(h, version_line() + "\n" + toml_text(root));
+  std::vector<std::pair<std::string, fs::path>> files;  // as the scene names each, and where it is
+  named_files(root, fs::path(path).parent_path(), files);
+  for (const auto& [name, file] : files) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    fnv1a(h, "\nfile " + name + "\n" + bytes.str());
   }
   return fmt::format("{:016x}", h);
 }

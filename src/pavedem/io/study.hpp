@@ -35,8 +35,9 @@ struct Study {
 Study read_study(const std::string& path);
 
 /// The hash that identifies a run of a sweep: 16 hex digits of a 64-bit FNV-1a hash of pavedem's version line
-/// (version and git commit) and the scene as pavedem reads it after the overrides (parsed and written back in
-/// TOML's canonical form, so comments and layout do not count). `text` is the scene file's text.
+/// (version and git commit), the scene as pavedem reads it after the overrides (parsed and written back in
+/// TOML's canonical form, so comments and layout do not count) and the contents of every file that a string value
+/// of the scene names (sphere files, lab files; relative to the scene's folder). `text` is the scene file's text.
 std::string scene_hash(const std::string& text, const std::string& path, const std::vector<std::string>& overrides);
 
 }  // namespace pavedem::io
