@@ -15,7 +15,6 @@ Exit codes: 0 done (a best candidate; failed candidates are in the table), 3 no 
 SIGINT/SIGTERM, 2 the folder holds another calibration (or one is running in it), 1 anything else.
 """
 import csv
-import fcntl
 import json
 import math
 import os
@@ -25,6 +24,7 @@ import time
 import warnings
 
 from . import sweep
+from .sweep_table import write_atomic
 
 NOT_IDENTIFIABLE_SE = 2.0  # a parameter whose effect on the curve is under this many standard errors
 WITHIN_NOISE_SE = 2.0  # candidates within this many objective noise estimates of the best form the reported range
@@ -61,13 +61,6 @@ def sd(xs):
         return float("nan")
     m = mean(xs)
     return math.sqrt(sum((x - m) ** 2 for x in xs) / (len(xs) - 1))
-
-
-def write_atomic(path, text):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(text)
-    os.replace(tmp, path)
 
 
 def read_curve(folder, quantity, gyrations):
@@ -203,11 +196,11 @@ class Calibration:
         """Runs the candidates of `batch` (their runs not yet done); returns 0, 1 (scheduler lost) or 4."""
         self.pending = batch
         self.save()
-        todo = []
+        pending = []
         for c in batch:
             for s in range(1, self.R + 1):
                 if f"{c['hash']}-s{s}" not in self.runs:
-                    todo.append({"case": c["id"], "seed": s, "overrides": c["overrides"] + [f"simulation.seed={s}"],
+                    pending.append({"case": c["id"], "seed": s, "overrides": c["overrides"] + [f"simulation.seed={s}"],
                                  "hash": c["hash"]})
 
         def on_result(p, res):
@@ -223,7 +216,7 @@ class Calibration:
             wall = f" in {res['wall_seconds']:.1f} s" if res.get("wall_seconds") is not None else ""
             say(f"{name} {res['status']}{wall}" + (f": {res['message']}" if res["message"] else ""))
 
-        code = runner.run(todo, on_result, lambda: bool(self.stop_signal)) if todo else 0
+        code = runner.run(pending, on_result, lambda: bool(self.stop_signal)) if pending else 0
         if code or self.stop_signal:
             return code or 4
         for c in batch:
@@ -281,11 +274,8 @@ class Calibration:
             print(f"pavedem: error: pavedem calibrate compaction needs Dask distributed and Optuna (Debian: apt-get "
                   f"install python3-distributed python3-optuna): {e}", file=sys.stderr)
             return 1
-        lock = open(os.path.join(self.out, "calibration.lock"), "w")
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            print(f"pavedem: error: another pavedem calibrate is running in {self.out}", file=sys.stderr)
+        lock = sweep.lock_folder(self.out, "calibration.lock", "pavedem calibrate")
+        if lock is None:
             return 2
         if not self.load():
             return 2

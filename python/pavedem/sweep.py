@@ -177,6 +177,19 @@ def run_case(spec):
         shutil.rmtree(scratch, ignore_errors=True)
 
 
+def lock_folder(out, name, what):
+    """An exclusive lock on OUT/NAME, held while the returned file stays open; None, after saying so, when another
+    WHAT holds it."""
+    lock = open(os.path.join(out, name), "w")
+    try:
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        lock.close()
+        print(f"pavedem: error: another {what} is running in {out}", file=sys.stderr)
+        return None
+    return lock
+
+
 def say(text):
     print(f"pavedem: sweep: {text}", file=sys.stderr, flush=True)
 
@@ -252,28 +265,25 @@ class Driver:
             print(f"pavedem: error: pavedem sweep needs Dask distributed (Debian: apt-get install python3-distributed "
                   f"python3-pandas): {e}", file=sys.stderr)
             return 1
-        lock = open(os.path.join(self.out, "sweep.lock"), "w")
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            print(f"pavedem: error: another pavedem sweep is running in {self.out}", file=sys.stderr)
+        lock = lock_folder(self.out, "sweep.lock", "pavedem sweep")
+        if lock is None:
             return 2
         signal.signal(signal.SIGINT, self.on_signal)
         signal.signal(signal.SIGTERM, self.on_signal)
-        todo = self.reconcile()
-        if todo is None:
+        pending = self.reconcile()
+        if pending is None:
             return 2
         self.write_table()
         total = len(plan["runs"])
         n_cases = len({r["case"] for r in plan["runs"]})
-        skipped = total - len(todo)
+        skipped = total - len(pending)
         where = (f"the Dask scheduler at {plan['scheduler']}" if plan["scheduler"] else
-                 f"a local cluster of {min(plan['workers'], max(len(todo), 1))} workers")
+                 f"a local cluster of {min(plan['workers'], max(len(pending), 1))} workers")
         say(f"{total} runs ({n_cases} cases x {plan['replicates']} seeds)"
             + (f", {skipped} done already (skipped)" if skipped else "")
             + f"; on {where}, {plan['threads_per_case']} thread(s) per run; table {self.table_path}")
         t0 = time.monotonic()
-        code = self.run_on_dask(dask, distributed, todo) if todo else 0
+        code = self.run_on_dask(dask, distributed, pending) if pending else 0
         done, failed = self.counts()
         if code == 0 and self.stop_signal:
             code = 4
@@ -293,14 +303,14 @@ class Driver:
             code = 3
         return code
 
-    def run_on_dask(self, dask, distributed, todo):
+    def run_on_dask(self, dask, distributed, pending):
         plan = self.plan
         runner = DaskRunner(plan, say)
-        code = runner.open(dask, distributed, len(todo))
+        code = runner.open(dask, distributed, len(pending))
         if code:
             return code
         try:
-            return runner.run(todo, self.on_result, lambda: bool(self.stop_signal))
+            return runner.run(pending, self.on_result, lambda: bool(self.stop_signal))
         finally:
             runner.close()
 
@@ -351,15 +361,15 @@ class DaskRunner:
         self.stop = distributed.Event(f"pavedem-sweep-stop-{self.token}", client=self.client)
         return 0
 
-    def run(self, todo, on_result, stopping):
-        """Runs the runs of `todo` and calls on_result(p, res) for each that ended (done or failed; not those
+    def run(self, pending, on_result, stopping):
+        """Runs the runs of `pending` and calls on_result(p, res) for each that ended (done or failed; not those
         cancelled by a stop). stopping() says whether to stop: the runs in flight are then cancelled. Returns 0, or
         1 when the scheduler was lost."""
         plan = self.plan
         distributed = self.distributed
         client, stop = self.client, self.stop
         futures = {}
-        for p in todo:
+        for p in pending:
             spec = {"case": p["case"], "seed": p["seed"], "overrides": p["overrides"], "scene": plan["scene"],
                     "scene_text": plan["scene_text"], "pavedem": plan["worker_pavedem"],
                     "pavedem_version": plan["pavedem_version"], "threads": plan["threads_per_case"],

@@ -33,7 +33,12 @@ def scene_text(name, *replacements):
     leaving the test checking something else. Values can also be changed when pavedem reads the scene, with
     `--set KEY=VALUE` on its command line."""
     with open(scene_path(name)) as f:
-        text = f.read()
+        return replaced(name, f.read(), replacements)
+
+
+def replaced(name, text, replacements):
+    """TEXT (of the fixture NAME.toml) with each (old, new) of `replacements` applied in turn, each old text occurring
+    exactly once (else ValueError)."""
     for old, new in replacements:
         n = text.count(old)
         if n != 1:
@@ -55,13 +60,7 @@ def study_text(name, *replacements):
     scene = 'scene = "../scenes/'
     if text.count(scene) != 1:
         raise ValueError(f"{name}.toml: {scene!r} occurs {text.count(scene)} times, not once")
-    text = text.replace(scene, f'scene = "{os.path.normpath(SCENES)}/')
-    for old, new in replacements:
-        n = text.count(old)
-        if n != 1:
-            raise ValueError(f"{name}.toml: {old!r} occurs {n} times, not once")
-        text = text.replace(old, new)
-    return text
+    return replaced(name, text.replace(scene, f'scene = "{os.path.normpath(SCENES)}/'), replacements)
 
 
 def complete_rows(path):
