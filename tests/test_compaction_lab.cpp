@@ -2,6 +2,7 @@
 // The driver and the twin experiment are tests/py/test_calibrate_compaction.py.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "pavedem/calibration/compaction.hpp"
@@ -72,4 +73,19 @@ TEST(CompactionParam, TomlFloatAlwaysReadsAsAFloat) {
   EXPECT_EQ(toml_float(-1.0), "-1.0");
   EXPECT_EQ(toml_float(1e-5), "1e-05");
   EXPECT_EQ(toml_float(1e300), "1e+300");
+}
+
+TEST(CompactionLab, TheLabLikeExampleMeetsTheSuperpaveCriteriaItClaims) {
+  // examples/compaction/dense_ac_lab_like.csv: 87.5 %Gmm at N_ini = 8, 96.0 at N_des = 100, linear in log N.
+  const CompactionLab lab =
+      read_compaction_lab(std::string(PAVEDEM_SOURCE_DIR) + "/examples/compaction/dense_ac_lab_like.csv");
+  ASSERT_EQ(lab.quantity, "gmm_percent");
+  ASSERT_EQ(lab.gyrations.size(), 100u);
+  EXPECT_EQ(lab.gyrations.front(), 1);
+  EXPECT_EQ(lab.gyrations.back(), 100);
+  EXPECT_NEAR(lab.values[7], 87.5, 1e-4);
+  EXPECT_NEAR(lab.values[99], 96.0, 1e-4);
+  const double slope = (lab.values[99] - lab.values[7]) / std::log10(100.0 / 8.0);
+  for (std::size_t k = 0; k < lab.values.size(); ++k)
+    EXPECT_NEAR(lab.values[k], lab.values[7] + slope * std::log10(lab.gyrations[k] / 8.0), 1e-4) << k;
 }
