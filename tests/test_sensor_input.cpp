@@ -210,7 +210,7 @@ TEST(SensorStress, ShippedTable1FileLoads) {
   EXPECT_DOUBLE_EQ(r3.axis[2].u0, 2.0);
   EXPECT_DOUBLE_EQ(cal.sensors.at("R2").axis[0].c, 0.04185);
   EXPECT_DOUBLE_EQ(cal.sensors.at("R1").axis[1].u0, 2.3);
-  EXPECT_DOUBLE_EQ(r3.area_m2, 1.0);  // the placeholder: the SmartRock study 2021 gives no area
+  EXPECT_DOUBLE_EQ(r3.area_m2, 1.0);  // the shipped file's stand-in: the SmartRock study 2021 gives no area
   ASSERT_TRUE(cal.default_temperature_c);
 }
 

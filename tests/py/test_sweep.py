@@ -329,11 +329,11 @@ def descendants(pid):
                 children.setdefault(ppid, []).append(int(name))
             except (OSError, IndexError, ValueError):
                 continue
-    todo, seen = [pid], []
-    while todo:
-        p = todo.pop()
+    stack, seen = [pid], []
+    while stack:
+        p = stack.pop()
         seen.append(p)
-        todo.extend(children.get(p, []))
+        stack.extend(children.get(p, []))
     return seen
 
 
