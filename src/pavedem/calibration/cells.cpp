@@ -1,6 +1,7 @@
 #include "pavedem/calibration/cells.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <charconv>
 #include <cmath>
@@ -44,6 +45,17 @@ bool parse_number(const std::string& cell, double& x) {
   const char* e = cell.data() + cell.size();
   const auto [ptr, ec] = std::from_chars(b, e, x);
   return ec == std::errc() && ptr == e && std::isfinite(x);
+}
+
+void ErrorList::add(std::string message) {
+  if (++count_ <= kMaxErrors) listed_.push_back(std::move(message));
+}
+
+void ErrorList::throw_if_any() const {
+  if (count_ == 0) return;
+  std::string msg = fmt::format("{}", fmt::join(listed_, "\n"));
+  if (count_ > listed_.size()) msg += fmt::format("\n... and {} more errors", count_ - listed_.size());
+  throw InputError(msg);
 }
 
 }  // namespace pavedem::calibration

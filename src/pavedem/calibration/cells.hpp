@@ -18,4 +18,18 @@ bool parse_number(const std::string& cell, double& x);
 /// How many errors one message lists; the rest are counted.
 inline constexpr std::size_t kMaxErrors = 20;
 
+/// The problems found in one file: the first kMaxErrors listed, the rest counted.
+class ErrorList {
+ public:
+  void add(std::string message);
+  bool empty() const { return count_ == 0; }
+  /// Throws InputError with every listed problem, a line each ("... and N more errors" for the rest), when there is
+  /// one.
+  void throw_if_any() const;
+
+ private:
+  std::vector<std::string> listed_;
+  std::size_t count_ = 0;
+};
+
 }  // namespace pavedem::calibration

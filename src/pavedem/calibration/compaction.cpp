@@ -30,12 +30,10 @@ CompactionLab read_compaction_lab(const std::string& path) {
 CompactionLab parse_compaction_lab(const std::string& text, const std::string& source) {
   CompactionLab lab;
   lab.source = source;
-  std::vector<std::string> errors;
-  std::size_t count = 0;
+  ErrorList errors;
   auto error = [&](std::size_t line, int column, const std::string& msg) {
-    if (++count <= kMaxErrors)
-      errors.push_back(column ? fmt::format("{}:{}:{}: {}", source, line, column, msg)
-                              : fmt::format("{}:{}: {}", source, line, msg));
+    errors.add(column ? fmt::format("{}:{}:{}: {}", source, line, column, msg)
+                      : fmt::format("{}:{}: {}", source, line, msg));
   };
   std::istringstream lines(text);
   std::vector<std::string> header;
@@ -116,11 +114,7 @@ CompactionLab parse_compaction_lab(const std::string& text, const std::string& s
     throw InputError(fmt::format(
         "{}: no header line; a lab compaction file starts with the columns gyration,gmm_percent (or height_mm)",
         source));
-  if (count) {
-    std::string msg = fmt::format("{}", fmt::join(errors, "\n"));
-    if (count > errors.size()) msg += fmt::format("\n... and {} more errors", count - errors.size());
-    throw InputError(msg);
-  }
+  errors.throw_if_any();
   if (lab.gyrations.empty()) throw InputError(fmt::format("{}: no data rows after the header", source));
   double wsum = 0.0;
   for (const double w : lab.weights) wsum += w;

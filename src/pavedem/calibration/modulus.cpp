@@ -46,12 +46,6 @@ std::string column_name(const ModulusData& d, int k) {
   return fmt::format("column '{}' (column {})", kModulusColumns[k], d.columns[k]);
 }
 
-[[noreturn]] void throw_errors(const std::vector<std::string>& errors, std::size_t count) {
-  std::string msg = fmt::format("{}", fmt::join(errors, "\n"));
-  if (count > errors.size()) msg += fmt::format("\n... and {} more errors", count - errors.size());
-  throw InputError(msg);
-}
-
 // ---- the fits --------------------------------------------------------------------------------------------------
 
 /// The shift polynomial's variable u = (t - tm) / 10 C, centred on the test's temperatures so that its two
@@ -62,6 +56,13 @@ struct Basis {
   double T = 0.0;   // calibration temperature, C
   double u(double t) const { return (t - tm) / 10.0; }
   double uT() const { return u(T); }
+  /// The basis of a test at these temperatures, referred to `temperature`.
+  static Basis of(const std::vector<TemperatureGroup>& groups, double temperature) {
+    Basis b;
+    for (const TemperatureGroup& g : groups) b.tm += g.temperature_c / static_cast<double>(groups.size());
+    b.T = temperature;
+    return b;
+  }
   /// The polynomial in t - T of p(u) - p(u_T): a1 = c1 / 10 + c2 (T - tm) / 50, a2 = c2 / 100.
   ShiftPolynomial polynomial(double c1, double c2, int degree) const {
     return ShiftPolynomial{T, c1 / 10.0 + c2 * (T - tm) / 50.0, c2 / 100.0, degree};
@@ -237,10 +238,9 @@ ModulusData read_modulus_csv(const std::string& path) {
 ModulusData parse_modulus_csv(const std::string& text, const std::string& source) {
   ModulusData d;
   d.source = source;
-  std::vector<std::string> errors;
-  std::size_t count = 0;
+  ErrorList errors;
   auto error = [&](std::size_t line, const std::string& msg) {
-    if (++count <= kMaxErrors) errors.push_back(fmt::format("{}: {}", at_line(source, line), msg));
+    errors.add(fmt::format("{}: {}", at_line(source, line), msg));
   };
   std::istringstream lines(text);
   std::vector<std::string> header;
@@ -293,7 +293,7 @@ ModulusData parse_modulus_csv(const std::string& text, const std::string& source
   if (header.empty())
     throw InputError(fmt::format("{}: no header line; a dynamic-modulus file starts with the columns {}", source,
                                  fmt::join(kModulusColumns, ",")));
-  if (count) throw_errors(errors, count);
+  errors.throw_if_any();
   check_fittable(d);
   return d;
 }
@@ -324,10 +324,9 @@ std::size_t min_points(std::size_t temperatures) {
 }
 
 void check_fittable(const ModulusData& d) {
-  std::vector<std::string> errors;
-  std::size_t count = 0;
+  ErrorList errors;
   auto error = [&](std::size_t line, const std::string& msg) {
-    if (++count <= kMaxErrors) errors.push_back(fmt::format("{}: {}", at_line(d.source, line), msg));
+    errors.add(fmt::format("{}: {}", at_line(d.source, line), msg));
   };
   for (const ModulusPoint& p : d.points) {
     const double v[4] = {p.temperature_c, p.frequency_hz, p.modulus_mpa, p.phase_deg};
@@ -338,7 +337,7 @@ void check_fittable(const ModulusData& d) {
         error(p.line, fmt::format("{}: {}", column_name(d, k), why));
     }
   }
-  if (count) throw_errors(errors, count);
+  errors.throw_if_any();
   if (d.points.empty()) throw InputError(fmt::format("{}: no data rows after the header", d.source));
   auto lines = [&](const std::vector<std::size_t>& idx) {
     const std::size_t a = d.points[idx.front()].line, b = d.points[idx.back()].line;
@@ -367,7 +366,7 @@ void check_fittable(const ModulusData& d) {
                       "(the sigmoid's 4 and {} of the shift factors)",
                       d.points.size(), lines(all), need, 4 + deg, deg));
   }
-  if (count) throw_errors(errors, count);
+  errors.throw_if_any();
 }
 
 // ---- the models ------------------------------------------------------------------------------------------------
@@ -390,9 +389,7 @@ MasterCurveFit fit_master_curve(const ModulusData& data, double temperature_c, c
   check_fittable(data);
   const auto groups = temperature_groups(data);
   const int degree = shift_degree(groups.size());
-  Basis basis;
-  for (const TemperatureGroup& g : groups) basis.tm += g.temperature_c / static_cast<double>(groups.size());
-  basis.T = temperature_c;
+  const Basis basis = Basis::of(groups, temperature_c);
   const ShiftMode mode = degree == 2 ? ShiftMode::free : ShiftMode::linear;
 
   Costs costs;
@@ -468,9 +465,7 @@ BurgersFit fit_burgers(const ModulusData& data, double temperature_c, const Mast
   check_fittable(data);
   const auto groups = temperature_groups(data);
   const int degree = shift_degree(groups.size());
-  Basis basis;
-  for (const TemperatureGroup& g : groups) basis.tm += g.temperature_c / static_cast<double>(groups.size());
-  basis.T = temperature_c;
+  const Basis basis = Basis::of(groups, temperature_c);
   const ShiftMode mode = options.master_shifts ? ShiftMode::held : degree == 2 ? ShiftMode::free : ShiftMode::linear;
   // The master curve's shift in the basis: c2 = 100 a2, c1 = 10 (a1 - c2 (T - tm) / 50).
   const double c2m = 100.0 * master.shift.a2;
