@@ -24,7 +24,7 @@ import time
 import warnings
 
 from . import sweep
-from .sweep_table import write_atomic
+from .sweep_table import csv_text, write_atomic
 
 NOT_IDENTIFIABLE_SE = 2.0  # a parameter whose effect on the curve is under this many standard errors
 WITHIN_NOISE_SE = 2.0  # candidates within this many objective noise estimates of the best form the reported range
@@ -411,22 +411,20 @@ class Calibration:
         write_atomic(os.path.join(self.out, "calibration.json"), json.dumps(result, indent=2) + "\n")
         cols = (["id", "phase"] + self.keys + ["objective"] + [f"objective_s{s}" for s in range(1, self.R + 1)]
                 + ["status", "message", "scene_hash", "pavedem_version"])
-        lines = [",".join(cols)]
+        lines = [cols]
         for e in self.evaluations:
-            cells = ([e["id"], e["phase"]] + [repr(e["values"][k]) for k in self.keys]
-                     + ["" if e["objective"] is None else repr(e["objective"])]
-                     + ["" if x is None else repr(x) for x in e["replicate_objectives"]]
-                     + [e["status"], e["message"], e["hash"], self.plan["pavedem_version"]])
-            lines.append(",".join(_csv_cell(c) for c in cells))
-        write_atomic(os.path.join(self.out, "calibration.csv"), "\n".join(lines) + "\n")
+            lines.append([e["id"], e["phase"]] + [repr(e["values"][k]) for k in self.keys]
+                         + ["" if e["objective"] is None else repr(e["objective"])]
+                         + ["" if x is None else repr(x) for x in e["replicate_objectives"]]
+                         + [e["status"], e["message"], e["hash"], self.plan["pavedem_version"]])
+        write_atomic(os.path.join(self.out, "calibration.csv"), csv_text(lines))
         if sens:
             cols = []
             for r in sens:
                 cols += [c for c in r if c not in cols]
-            lines = [",".join(cols)] + [",".join(_csv_cell("" if r.get(c) is None else
-                                                           repr(r[c]) if isinstance(r.get(c), float) else
-                                                           str(r.get(c, ""))) for c in cols) for r in sens]
-            write_atomic(os.path.join(self.out, "sensitivity.csv"), "\n".join(lines) + "\n")
+            lines = [cols] + [["" if r.get(c) is None else repr(r[c]) if isinstance(r.get(c), float) else
+                               str(r.get(c, "")) for c in cols] for r in sens]
+            write_atomic(os.path.join(self.out, "sensitivity.csv"), csv_text(lines))
         if final and self.plan["plots"] and best is not None:
             try:
                 from .calibrate_plots import plot_calibration
@@ -434,11 +432,6 @@ class Calibration:
                 say(f"plots in {os.path.join(self.out, 'plots')}")
             except ImportError as e:
                 say(f"no plots (needs python3-matplotlib): {e}")
-
-
-def _csv_cell(text):
-    text = str(text)
-    return '"' + text.replace('"', '""') + '"' if any(c in text for c in ',"\n') else text
 
 
 def main(argv):

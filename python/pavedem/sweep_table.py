@@ -92,16 +92,18 @@ def sort_key(row):
     return (str(row.get("case", "")), int(row.get("seed") or 0))
 
 
+def csv_text(lines):
+    """CSV text of LINES (lists of cells as text), cells quoted where they must be."""
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerows(lines)
+    return buf.getvalue()
+
+
 def format_table(keys, rows):
     """The text of sweep.csv for these rows (dicts of column -> value), sorted by case and seed."""
     rows = sorted(rows, key=sort_key)
     cols = columns(keys, rows)
-    buf = io.StringIO()
-    w = csv.writer(buf, lineterminator="\n")
-    w.writerow(cols)
-    for r in rows:
-        w.writerow([cell(r.get(c)) for c in cols])
-    return buf.getvalue()
+    return csv_text([cols] + [[cell(r.get(c)) for c in cols] for r in rows])
 
 
 def write_atomic(path, text):

@@ -103,6 +103,18 @@ def signal_at(p, *signals):
     os.kill(p.pid, signal.SIGCONT)
 
 
+def skip_without(modules, needs):
+    """Exits with 77 (CTest: skipped), saying why, unless every module of MODULES imports; NEEDS says what needs them
+    and which Debian packages bring them."""
+    for m in modules:
+        try:
+            __import__(m)
+        except ImportError as e:
+            print(f"skipped: {needs}; not installed ({e}) (scripts/test.sh installs it)")
+            print("0 passed, 0 failed, 1 skipped")
+            sys.exit(77)
+
+
 def pavedem(*args, threads="1", timeout=600, **kw):
     """Runs the binary named by $PAVEDEM with ARGS on THREADS OpenMP threads (passive waits); the finished process
     (text output captured)."""

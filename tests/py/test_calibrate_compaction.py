@@ -31,18 +31,12 @@ import tempfile
 import time
 import tomllib
 
-from harness import dask_cluster, pavedem, run_tests, scene_path  # tests/py/harness.py
+from harness import dask_cluster, pavedem, run_tests, scene_path, skip_without  # tests/py/harness.py
 
 PAVEDEM = os.environ.get("PAVEDEM", "")
 SOURCE = os.environ.get("PAVEDEM_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
-try:
-    import distributed  # noqa: F401
-    import optuna  # noqa: F401
-except ImportError as e:
-    print(f"skipped: pavedem calibrate compaction needs Dask distributed and Optuna, not installed ({e}); Debian: "
-          "apt-get install python3-distributed python3-optuna (scripts/test.sh does)")
-    print("0 passed, 0 failed, 1 skipped")
-    sys.exit(77)
+skip_without(["distributed", "optuna"], "pavedem calibrate compaction needs Dask distributed and Optuna (Debian: "
+             "python3-distributed python3-optuna)")
 
 TMP = tempfile.mkdtemp(prefix="pavedem_calibrate_compaction_")
 ENV = dict(os.environ, OMP_NUM_THREADS="1", OMP_WAIT_POLICY="passive",

@@ -17,19 +17,13 @@ import sys
 import tempfile
 import time
 
-from harness import complete_rows, run_tests, scene_path, study_text  # tests/py/harness.py
+from harness import complete_rows, run_tests, scene_path, skip_without, study_text  # tests/py/harness.py
 from harness import dask_cluster as harness_dask_cluster
 
 PAVEDEM = os.environ.get("PAVEDEM", "")
 SOURCE = os.environ.get("PAVEDEM_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(SOURCE, "python"))
-try:
-    import distributed  # noqa: F401
-except ImportError as e:
-    print(f"skipped: pavedem sweep runs on Dask distributed, which is not installed ({e}); Debian: apt-get install "
-          "python3-distributed python3-pandas (scripts/test.sh does)")
-    print("0 passed, 0 failed, 1 skipped")
-    sys.exit(77)
+skip_without(["distributed"], "pavedem sweep runs on Dask distributed (Debian: python3-distributed python3-pandas)")
 import pavedem  # noqa: E402 (python/pavedem of this source tree)
 
 TMP = tempfile.mkdtemp(prefix="pavedem_sweep_")
