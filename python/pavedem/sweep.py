@@ -395,30 +395,34 @@ class DaskRunner:
                 for f in ready:
                     pending.discard(f)
                     p = futures[f]
-                    if f.status == "finished":
-                        res = f.result()
-                    elif f.status == "error":
-                        e = f.exception()
-                        msg = str(e).strip().splitlines()[0] if str(e).strip() else ""
-                        if isinstance(e, distributed.KilledWorker):
-                            msg = f"every worker that ran it died ({plan['retries']} retries; Dask's KilledWorker)"
-                        res = {"status": "failed", "exit_code": None, "wall_seconds": None, "values": {},
-                               "message": f"{type(e).__name__}: {msg}" if msg else type(e).__name__}
-                    else:  # cancelled without our asking: the client lost the scheduler
+                    try:
+                        if f.status == "finished":
+                            res = f.result()
+                        elif f.status == "error":
+                            e = f.exception()
+                            msg = str(e).strip().splitlines()[0] if str(e).strip() else ""
+                            if isinstance(e, distributed.KilledWorker):
+                                msg = f"every worker that ran it died ({plan['retries']} retries; Dask's KilledWorker)"
+                            res = {"status": "failed", "exit_code": None, "wall_seconds": None, "values": {},
+                                   "message": f"{type(e).__name__}: {msg}" if msg else type(e).__name__}
+                        else:  # cancelled without our asking: the client lost the scheduler
+                            raise OSError("cancelled by the client")
+                    except OSError:  # the result's way back went with the scheduler (Dask's CommClosedError)
                         if stop_sent is None:
                             code = 1
+                            break
                         continue
                     if res["status"] == "cancelled":
                         continue
                     on_result(p, res)
                 if code == 1:
-                    logging.getLogger("distributed").setLevel(logging.CRITICAL)  # its reconnection tracebacks
+                    logging.disable(logging.CRITICAL)  # Dask's reconnection tracebacks, as it closes the client
                     print(f"pavedem: error: lost the Dask scheduler {plan['scheduler']}: the table holds the runs "
                           f"finished; start the cluster again and run the same command (they are skipped)",
                           file=sys.stderr)
                     break
         finally:
-            if pending:
+            if pending and code != 1:
                 try:
                     stop.set()
                     client.cancel(list(pending))

@@ -2,7 +2,8 @@
 """`pavedem sweep` on Dask distributed, and the Python package `pavedem` (python/pavedem/, imported from the source
 tree): a 2 x 2 study on a Dask cluster that the test starts on 127.0.0.1, its table checked against each run's own
 summary.json and analysis.json; a worker killed with SIGKILL in the middle of a run; a study stopped by SIGINT and
-started again (finished runs skipped, rows of another pavedem version refused or run again); bad study files;
+started again (finished runs skipped, rows of another pavedem version refused or run again); the scheduler killed
+and the study started again on a new cluster; bad study files;
 read_run and read_sweep on real folders.
 
 Run by CTest with Debian's /usr/bin/python3; skipped (exit 77) only where python3-distributed is not installed.
@@ -10,6 +11,7 @@ Environment: PAVEDEM = the built binary, PAVEDEM_SOURCE_DIR = the source tree. E
 """
 import csv
 import json
+import logging
 import os
 import signal
 import subprocess
@@ -240,6 +242,52 @@ def test_a_study_stopped_and_started_again_skips_the_finished_runs_and_never_mix
     for n, t in before.items():
         now = os.stat(os.path.join(out, "cases", n, "summary.json")).st_mtime_ns
         assert (now != t) == (n == changed), (n, changed)
+
+
+def test_a_study_whose_scheduler_is_killed_stops_and_goes_on_with_a_new_cluster():
+    out = os.path.join(TMP, "scheduler_killed")
+    args = [GRID8, "--out", out, "--no-plots"]
+    logging.disable(logging.CRITICAL)  # the test's own client loses the scheduler too: its tracebacks
+    with dask_cluster() as (address, _):
+        port = address.rsplit(":", 1)[1]
+        scheduler = [pid for pid, (_, state, argv) in processes().items() if state != "Z"
+                     and "distributed.cli.dask_scheduler" in argv and port in argv]
+        assert len(scheduler) == 1, scheduler
+        p = subprocess.Popen([PAVEDEM, "sweep", *args, "--scheduler", address], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=ENV)
+        try:
+            csv_path = os.path.join(out, "sweep.csv")
+            t0 = time.time()
+            while complete_rows(csv_path) < 1:
+                assert time.time() - t0 < 120 and p.poll() is None, "no run finished"
+                time.sleep(0.02)
+            os.kill(scheduler[0], signal.SIGKILL)
+            _, err = p.communicate(timeout=120)
+        finally:
+            if p.poll() is None:
+                p.kill()
+    logging.disable(logging.NOTSET)
+    # The sweep says it lost the scheduler (exit 1) and keeps the runs finished; the cluster's workers, stopped by
+    # their PIDs, leave no run behind.
+    assert p.returncode == 1 and "lost the Dask scheduler" in err and "run the same command" in err, (p.returncode,
+                                                                                                        err)
+    assert "Traceback" not in err, err
+    first = table(out)
+    assert 1 <= len(first) < 8 and all(x["status"] == "done" for x in first), (len(first), err)
+    check_rows_against_runs(out, first)
+    t0 = time.time()
+    while pavedem_runs("pavedem-sweep-c00") and time.time() - t0 < 20:
+        time.sleep(0.1)
+    assert not pavedem_runs("pavedem-sweep-c00"), "runs of the lost cluster go on"
+    # The same command on a new cluster runs the rest only.
+    with dask_cluster() as (address, _):
+        r = sweep(*args, "--scheduler", address)
+    assert r.returncode == 0 and f"{len(first)} done already (skipped)" in r.stderr, r.stderr
+    rows = table(out)
+    assert len(rows) == 8
+    check_rows_against_runs(out, rows)
+    for x in first:
+        assert x in rows, x
 
 
 def test_a_run_that_fails_is_recorded_and_the_study_goes_on():
