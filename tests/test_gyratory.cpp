@@ -275,6 +275,68 @@ TEST(Gyratory, CoarseEstimateAboveOneHundredWarns) {
   fs::remove_all(plain);
 }
 
+TEST(Gyratory, CoarseEstimateWithMasticBallsAgreesWithMassAndHeightWhenTheBallsAreTheWholeMortar) {
+  // The small specimen without its sensor, its fines and binder as 4 mm mastic balls of their true volume and of the
+  // mortar's own density. Read by mass and height, or by the coarse estimate (which takes the balls as part of the
+  // fines and binder it adds in the mix's proportions): the same run (the method does not touch the mechanics, so the
+  // heights are bit for bit the same), and the same reading up to what drawing whole stones leaves off the coarse
+  // volume (half a stone per class at most; 0.11 % in this draw, 1 % allowed). The coarse estimate's reading is the
+  // coarse packing over the packing at which it reads 100 %.
+  const double fine = 0.15 * 0.95, binder = 0.05;  // of the mix's mass
+  const double rho_mortar = (fine + binder) / (fine / 2650.0 + binder / 1030.0);
+  auto run = [&](const std::string& name, const std::string& method) {
+    const std::string sensor =
+        "[[sensor]]\nname = \"s\"\ndiameter = 0.01\nmaterial = \"stone\"\ndepth = 0.5\nrate = 50";
+    const std::string mortar = fmt::format(
+        "[[material]]\nname = \"mortar\"\ndensity = {:.17g}\nyoungs_modulus = 2e8\npoisson_ratio = 0.35\n"
+        "[[interaction]]\nmaterials = [\"stone\", \"mortar\"]\nmodel = \"hertz_mindlin\"\nrestitution = 0.2\n"
+        "friction = 0.4\n[[interaction]]\nmaterials = [\"mortar\", \"mortar\"]\nmodel = \"hertz_mindlin\"\n"
+        "restitution = 0.2\nfriction = 0.3\n[[interaction]]\nmaterials = [\"mortar\", \"steel\"]\n"
+        "model = \"hertz_mindlin\"\nrestitution = 0.2\nfriction = 0.3\n[mix]",
+        rho_mortar);
+    const std::string text = test::scene_text(
+        "small_gyratory_specimen",
+        {{sensor, ""},
+         {"[mix]", mortar},
+         {"fines = \"omit\"", fmt::format("fines = \"mastic\"\nfines_material = \"mortar\"\nmastic_diameter = 0.004\n"
+                                          "volumetric_method = \"{}\"",
+                                          method)},
+         {"gyrations = 10", "gyrations = 2"}});
+    const fs::path dir = fs::temp_directory_path() / ("pavedem_gyr_" + name + std::to_string(::getpid()));
+    io::Scene scene = io::load_scene("small_mortar.toml", {}, &text);
+    io::RunOptions opt;
+    opt.out_dir = dir.string();
+    opt.handle_signals = false;
+    io::run_scene(scene, opt);
+    return dir;
+  };
+  const fs::path by_mass = run("mass", "mass_height"), by_coarse = run("coarse", "coarse_estimate");
+  const auto gm = read_csv(by_mass / "gyrations.csv"), gc = read_csv(by_coarse / "gyrations.csv");
+  ASSERT_EQ(gm.size(), 4u);
+  ASSERT_EQ(gc.size(), gm.size());
+  const nlohmann::json sm = nlohmann::json::parse(slurp(by_mass / "summary.json"))["gyratory"];
+  const nlohmann::json sc = nlohmann::json::parse(slurp(by_coarse / "summary.json"))["gyratory"];
+  EXPECT_EQ(sm["volumetric_method"], "mass_height");
+  EXPECT_EQ(sc["volumetric_method"], "coarse_estimate");
+  EXPECT_NE(sc["volumetric_method_note"].get<std::string>().find("mastic balls"), std::string::npos);
+  int balls = 0;
+  for (const auto& [group, count] : sc["particles_per_class"].items())
+    if (group.rfind("mastic", 0) == 0) balls += count.get<int>();
+  EXPECT_GT(balls, 100);
+  for (std::size_t k = 1; k < gm.size(); ++k) {
+    EXPECT_EQ(gm[k][1], gc[k][1]) << "height at gyration " << gm[k][0];
+    const double m = std::stod(gm[k][2]), c = std::stod(gc[k][2]);
+    EXPECT_NEAR(c / m, 1.0, 0.01) << "gyration " << gm[k][0];
+    EXPECT_GT(m, 50.0);
+  }
+  EXPECT_NEAR(sc["gmm_percent_final"].get<double>(),
+              100.0 * sc["coarse_packing_percent_final"].get<double>() /
+                  sc["coarse_estimate_limit_packing_percent"].get<double>(),
+              1e-9);
+  fs::remove_all(by_mass);
+  fs::remove_all(by_coarse);
+}
+
 TEST(Gyratory, DensityScalingKeepsTheSpecimenAndSlowsItsOwnPhases) {
   // The same specimen, its inertia scaled x16: the same spheres and mass, four times the inertial number, and the
   // phases timed by the particles' own motion (settling, taking up the load) four times longer; the gyration keeps

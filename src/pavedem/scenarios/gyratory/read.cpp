@@ -164,7 +164,10 @@ bool read_tables(Section& top, World& world, GyratoryCompactor& g) {
   mix.fines = !fines || *fines == "mastic" ? FinesMode::Mastic
               : *fines == "omit"           ? FinesMode::Omit
                                            : FinesMode::Spheres;
-  g.coarse_estimate = mix.fines == FinesMode::Omit;
+  // %Gmm by mass and height, or by Chen, Huang and Shu's estimate from the coarse skeleton (the default with fines
+  // omitted; with mastic balls or fine spheres it takes them as the part of the fines and binder that is simulated).
+  const auto method = m.choice("volumetric_method", {"mass_height", "coarse_estimate"});
+  g.coarse_estimate = method ? *method == "coarse_estimate" : mix.fines == FinesMode::Omit;
   mix.mastic_diameter = m.number("mastic_diameter", 2e-3, Range::positive());
   if (m.has("mastic_volume_percent"))
     mix.mastic_volume_fraction = m.number("mastic_volume_percent", 10.0, Range{0.0, 100.0, false, true}) / 100.0;

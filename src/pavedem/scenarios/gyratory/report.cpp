@@ -49,9 +49,12 @@ nlohmann::json GyratoryCompactor::summary(const World& w, double wall_seconds) c
   nlohmann::json j;
   j["volumetric_method"] = g.coarse_estimate ? "coarse_estimate" : "mass_height";
   j["volumetric_method_note"] =
-      g.coarse_estimate ? "fines omitted: coarse packing plus fine aggregate and binder volumes from the mix "
-                          "proportions (Chen, Huang and Shu, Table 2)"
-                        : "%Gmm = 100 x simulated specimen mass / (pi r^2 h) / (Gmm x 1000 kg/m3)";
+      !g.coarse_estimate ? "%Gmm = 100 x simulated specimen mass / (pi r^2 h) / (Gmm x 1000 kg/m3)"
+      : g.mix.fines == FinesMode::Omit
+          ? "fines omitted: coarse packing plus fine aggregate and binder volumes from the mix proportions (Chen, "
+            "Huang and Shu, Table 2)"
+          : "coarse packing plus fine aggregate and binder volumes from the mix proportions (Chen, Huang and Shu, "
+            "Table 2); the simulated fines (mastic balls or fine spheres) are part of those volumes";
   const int done = static_cast<int>(f_.height.size()) - 1;
   j["gyrations"] = std::max(done, 0);
   j["gyrations_asked"] = s.gyrations;
