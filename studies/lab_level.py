@@ -25,7 +25,7 @@ def lab_curve():
 
 
 def main():
-    table, curves = [], []
+    table, curves, legend = [], [], {}
     for law in ("hertz", "burgers"):
         folder = os.path.join(RUNS, law)
         if not os.path.exists(os.path.join(folder, "sweep.csv")):
@@ -35,22 +35,26 @@ def main():
         keys = list(sweep.columns[1:list(sweep.columns).index("seed")])
         for _, r in sweep.iterrows():
             label = f"{law}: " + ", ".join(f"{k} = {r[k]:g}" for k in keys)
+            legend[(law, r["case"])] = (("Hertz-Mindlin: stones' friction {:g}, rolling {:g}" if law == "hertz" else
+                                         "Burger's mastic: eta1 {:g} Pa s").format(*(r[k] for k in keys)))
             run = os.path.join(folder, "cases", f"{r['case']}-s{r['seed']}")
-            if r["status"] != "done":
-                table.append((label, None, None, None, None, None, str(r["message"]).split(";")[0]))
+            gmm = ro.gmm_by_gyration(run)  # a run that stopped keeps the gyrations it finished
+            last = max(gmm, default=-1)
+            stopped = "" if r["status"] == "done" else f"; stopped: {str(r['message']).split(';')[0]}"
+            if last < 8:
+                table.append((label, gmm.get(0), gmm.get(1), None, None, None, None, stopped))
                 continue
-            gmm = ro.gmm_by_gyration(run)
-            _, slope, r2 = ro.log_line(run, 4, 32)
-            table.append((label, gmm[0], gmm[1], gmm[8], gmm[32], slope, f"R^2 {r2:.2f}"))
+            _, slope, r2 = ro.log_line(run, 4, min(32, last))
+            table.append((label, gmm[0], gmm[1], gmm[8], gmm[last], last, slope, f"R^2 {r2:.2f}{stopped}"))
             curves += [(law, r["case"], *(r[k] for k in keys), n, g) for n, g in sorted(gmm.items())]
     lab = dict(lab_curve())
     b_lab = (lab[100] - lab[8]) / math.log10(100 / 8)
     print(f"lab-like: %Gmm {lab[1]:.2f} at N = 1, {lab[8]:.2f} at 8, {lab[32]:.2f} at 32; {b_lab:.2f} per decade")
-    print("| run | N = 0 | 1 | 8 | 32 | slope, %Gmm per decade (N = 4-32) | |")
-    print("|---|---|---|---|---|---|---|")
+    print("| run | N = 0 | 1 | 8 | last | at N | slope, %Gmm per decade (N = 4 to the last, at most 32) | |")
+    print("|---|---|---|---|---|---|---|---|")
     for label, *v, note in table:
-        cells = " | ".join("-" if x is None else f"{x:.2f}" for x in v)
-        print(f"| {label} | {cells} | {note} |")
+        cells = " | ".join("-" if x is None else f"{x:.0f}" if i == 4 else f"{x:.2f}" for i, x in enumerate(v))
+        print(f"| {label} | {cells} | {note or ''} |")
     with open(os.path.join(ro.DATA, "lab_level_curves.csv"), "w") as f:
         f.write("law,case,key1,key2,gyration,gmm_percent\n")
         for c in curves:
@@ -66,10 +70,11 @@ def main():
     for law, style in (("hertz", "-"), ("burgers", ":")):
         for case in sorted({c[1] for c in curves if c[0] == law}):
             pts = [(c[-2], c[-1]) for c in curves if c[0] == law and c[1] == case and c[-2] >= 1]
-            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, label=f"{law} {case}")
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], style, label=legend[(law, case)])
     ax.set_xscale("log")
     ax.set_xlabel("gyration N")
-    ax.set_ylabel("%Gmm (coarse estimate, mastic balls 50 % of the particle volume)")
+    ax.set_ylabel("%Gmm (coarse estimate)")
+    ax.set_title("The default's mix, mastic balls 50 % of the particle volume", fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
