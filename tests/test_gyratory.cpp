@@ -157,9 +157,10 @@ std::string slurp(const fs::path& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-fs::path run_small(const std::string& name, int threads, const std::vector<std::string>& overrides = {}) {
+/// Runs the small specimen (or the scene `text`) into a fresh temporary folder and returns it.
+fs::path run_small(const std::string& name, int threads, const std::vector<std::string>& overrides = {},
+                   const std::string& text = kScene) {
   const fs::path dir = fs::temp_directory_path() / ("pavedem_gyr_" + name + std::to_string(::getpid()));
-  const std::string text = kScene;
   io::Scene scene = io::load_scene("small.toml", overrides, &text);
   io::RunOptions opt;
   opt.out_dir = dir.string();
@@ -302,13 +303,7 @@ TEST(Gyratory, CoarseEstimateWithMasticBallsAgreesWithMassAndHeightWhenTheBallsA
                                           "volumetric_method = \"{}\"",
                                           method)},
          {"gyrations = 10", "gyrations = 2"}});
-    const fs::path dir = fs::temp_directory_path() / ("pavedem_gyr_" + name + std::to_string(::getpid()));
-    io::Scene scene = io::load_scene("small_mortar.toml", {}, &text);
-    io::RunOptions opt;
-    opt.out_dir = dir.string();
-    opt.handle_signals = false;
-    io::run_scene(scene, opt);
-    return dir;
+    return run_small(name, 1, {}, text);
   };
   const fs::path by_mass = run("mass", "mass_height"), by_coarse = run("coarse", "coarse_estimate");
   const auto gm = read_csv(by_mass / "gyrations.csv"), gc = read_csv(by_coarse / "gyrations.csv");

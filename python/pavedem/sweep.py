@@ -366,7 +366,6 @@ class DaskRunner:
         cancelled by a stop). stopping() says whether to stop: the runs in flight are then cancelled. Returns 0, or
         1 when the scheduler was lost."""
         plan = self.plan
-        distributed = self.distributed
         client, stop = self.client, self.stop
         futures = {}
         for p in pending:
@@ -395,19 +394,8 @@ class DaskRunner:
                 for f in ready:
                     pending.discard(f)
                     p = futures[f]
-                    try:
-                        if f.status == "finished":
-                            res = f.result()
-                        elif f.status == "error":
-                            e = f.exception()
-                            msg = str(e).strip().splitlines()[0] if str(e).strip() else ""
-                            if isinstance(e, distributed.KilledWorker):
-                                msg = f"every worker that ran it died ({plan['retries']} retries; Dask's KilledWorker)"
-                            res = {"status": "failed", "exit_code": None, "wall_seconds": None, "values": {},
-                                   "message": f"{type(e).__name__}: {msg}" if msg else type(e).__name__}
-                        else:  # cancelled without our asking: the client lost the scheduler
-                            raise OSError("cancelled by the client")
-                    except OSError:  # the result's way back went with the scheduler (Dask's CommClosedError)
+                    res = self.outcome(f)
+                    if res is None:  # the scheduler is gone
                         if stop_sent is None:
                             code = 1
                             break
@@ -429,6 +417,24 @@ class DaskRunner:
                 except Exception as e:  # noqa: BLE001 - cancelling on a cluster that is gone
                     self.say(f"cancelling the runs in flight: {type(e).__name__}: {e}")
         return code
+
+    def outcome(self, f):
+        """What a future that is done says: run_case()'s result, a failed result for a task that raised (its
+        exception's type and first line), or None when the scheduler is gone: the future cancelled without our
+        asking, or the result's way back lost with it (Dask's CommClosedError, an OSError)."""
+        try:
+            if f.status == "finished":
+                return f.result()
+            if f.status != "error":
+                return None
+            e = f.exception()
+        except OSError:
+            return None
+        msg = str(e).strip().splitlines()[0] if str(e).strip() else ""
+        if isinstance(e, self.distributed.KilledWorker):
+            msg = f"every worker that ran it died ({self.plan['retries']} retries; Dask's KilledWorker)"
+        return {"status": "failed", "exit_code": None, "wall_seconds": None, "values": {},
+                "message": f"{type(e).__name__}: {msg}" if msg else type(e).__name__}
 
     def close(self):
         try:
