@@ -1,0 +1,242 @@
+// Triangle meshes: STL reading (binary and ASCII, errors with file and line), placement, closest points against a
+// brute-force search, and a sphere's contacts, one per convex patch (flat surfaces over shared edges and vertices,
+// a box's faces, edges and corners, a concave corner).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "pavedem/core/rng.hpp"
+#include "pavedem/geometry/mesh.hpp"
+
+namespace {
+
+using namespace pavedem;
+
+std::string expect_error(const std::string& bytes) {
+  try {
+    parse_stl(bytes, "tool.stl");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error";
+  return "";
+}
+
+/// The square [0, a] x [0, a] at z = 0 cut into n x n cells of two triangles each, normals +z.
+TriangleMesh square_grid(double a, int n) {
+  TriangleMesh m;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m.vertices.emplace_back(a * i / n, a * j / n, 0.0);
+  auto v = [&](int i, int j) { return j * (n + 1) + i; };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      m.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+      m.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  m.build_topology();
+  return m;
+}
+
+/// The cube [0, 1]^3, two triangles a face, normals outwards.
+TriangleMesh unit_cube() {
+  TriangleMesh m;
+  for (int k = 0; k < 8; ++k) m.vertices.emplace_back(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& f : faces) {
+    m.triangles.push_back({f[0], f[1], f[2]});
+    m.triangles.push_back({f[0], f[2], f[3]});
+  }
+  m.build_topology();
+  return m;
+}
+
+std::vector<int> all(const TriangleMesh& m) {
+  std::vector<int> t(m.triangles.size());
+  for (std::size_t k = 0; k < t.size(); ++k) t[k] = static_cast<int>(k);
+  return t;
+}
+
+const char* kSquareAscii =
+    "solid square\n"
+    "  facet normal 0 0 1\n    outer loop\n      vertex 0 0 0\n      vertex 1 0 0\n      vertex 1 1 0\n"
+    "    endloop\n  endfacet\n"
+    "  facet normal 0 0 1\n    outer loop\n      vertex 0 0 0\n      vertex 1 1 0\n      vertex 0 1 0\n"
+    "    endloop\n  endfacet\n"
+    "endsolid square\n";
+
+TEST(Mesh, AsciiAndBinaryStlGiveTheSameMeshWithSharedVerticesMerged) {
+  const TriangleMesh a = parse_stl(kSquareAscii, "square.stl");
+  ASSERT_EQ(a.triangles.size(), 2u);
+  EXPECT_EQ(a.vertices.size(), 4u);  // the diagonal's two points are stored once
+  EXPECT_EQ(a.edges.size(), 5u);
+  int shared = 0;
+  for (const auto& e : a.edges) shared += e.faces.size() == 2;
+  EXPECT_EQ(shared, 1);
+  for (const Vec3& n : a.normals) EXPECT_NEAR((n - Vec3::UnitZ()).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(a.surface_area(), 1.0, 1e-15);
+  ASSERT_EQ(a.vertex_faces[0].size(), 2u);
+  // The binary form of the same mesh (a header that begins with "solid", as some exporters write) reads back alike.
+  const std::string bin = binary_stl(a, "solid but binary");
+  EXPECT_EQ(bin.size(), 84u + 50u * 2u);
+  const TriangleMesh b = parse_stl(bin, "square_bin.stl");
+  ASSERT_EQ(b.vertices.size(), a.vertices.size());
+  for (std::size_t k = 0; k < a.vertices.size(); ++k) EXPECT_EQ(b.vertices[k], a.vertices[k]);
+  EXPECT_EQ(b.triangles, a.triangles);
+}
+
+TEST(Mesh, BadStlFilesAreRefusedWithFileLineAndReason) {
+  std::string text = kSquareAscii;
+  text.replace(text.find("vertex 1 0 0"), 12, "vertex 1 0");
+  EXPECT_EQ(expect_error(text), "tool.stl:5: expected 'vertex x y z'");
+  text = kSquareAscii;
+  text.replace(text.find("endsolid square\n"), 16, "");
+  EXPECT_EQ(expect_error(text), "tool.stl:15: the file ends before 'endsolid'");
+  EXPECT_EQ(expect_error("solid empty\nendsolid empty\n"), "tool.stl: the STL file holds no triangle");
+  text = kSquareAscii;
+  text.replace(text.find("vertex 1 1 0"), 12, "vertex 2 0 0");  // on the line through the first two
+  EXPECT_EQ(expect_error(text), "tool.stl: triangle 0 has no area (its vertices are on one line)");
+  EXPECT_EQ(expect_error("hello"), "tool.stl: not an STL file (5 bytes)");
+  EXPECT_NE(expect_error(std::string(90, 'x')).find("neither an ASCII STL"), std::string::npos);
+  text = kSquareAscii;
+  text.replace(text.find("outer loop"), 10, "inner loop");
+  EXPECT_EQ(expect_error(text), "tool.stl:3: expected 'outer loop'");
+  try {
+    read_stl("/nonexistent/tool.stl");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/tool.stl: cannot open the STL file");
+  }
+}
+
+TEST(Mesh, TransformScalesThenRotatesAboutXThenYThenZThenMoves) {
+  TriangleMesh m = parse_stl(kSquareAscii, "square.stl");
+  m.transform(2.0, Vec3(90.0, 0.0, 90.0), Vec3(1.0, 2.0, 3.0));
+  // (1, 0, 0) x 2 -> about x: (2, 0, 0) -> about z: (0, 2, 0) -> + offset. (0, 1, 0) x 2 -> (0, 0, 2) -> (0, 0, 2).
+  EXPECT_NEAR((m.vertices[1] - Vec3(1.0, 4.0, 3.0)).norm(), 0.0, 1e-14);
+  EXPECT_NEAR((m.vertices[3] - Vec3(1.0, 2.0, 5.0)).norm(), 0.0, 1e-14);
+  EXPECT_NEAR(m.surface_area(), 4.0, 1e-14);
+  // The normal +z: about x by 90 -> -y; about z by 90 -> +x.
+  EXPECT_NEAR((m.normals[0] - Vec3::UnitX()).norm(), 0.0, 1e-14);
+}
+
+TEST(Mesh, ClosestPointOfATriangleAgreesWithABruteForceSearch) {
+  // Random triangles and points; the brute force: the nearest of a fine barycentric grid of the triangle (spacing
+  // h = 1/400 of its edges), which lies at most h x the longest edge farther than the true closest point.
+  Rng rng(7);
+  auto u = [&] { return 2.0 * rng.uniform() - 1.0; };
+  int faces = 0, edges = 0, vertices = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    TriangleMesh m;
+    for (int k = 0; k < 3; ++k) m.vertices.emplace_back(u(), u(), u());
+    m.triangles.push_back({0, 1, 2});
+    m.build_topology();
+    const Vec3 x(1.5 * u(), 1.5 * u(), 1.5 * u());
+    const ClosestPoint c = closest_point(m, 0, x);
+    const Vec3 &a = m.vertices[0], &b = m.vertices[1], &d = m.vertices[2];
+    const int n = 400;
+    double best = INFINITY;
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) best = std::min(best, (a + (b - a) * i / n + (d - a) * j / n - x).norm());
+    const double longest = std::max({(b - a).norm(), (d - a).norm(), (d - b).norm()});
+    EXPECT_LE(c.distance, best + 1e-12) << trial;
+    EXPECT_GE(c.distance, best - longest / n) << trial;
+    EXPECT_NEAR((c.point - x).norm(), c.distance, 1e-12);
+    // The feature: the face when x projects inside; an edge or vertex the point lies on otherwise.
+    const Vec3 nrm = m.normals[0];
+    const Vec3 p = x - nrm * nrm.dot(x - a);
+    auto side = [&](const Vec3& s, const Vec3& e) { return (e - s).cross(p - s).dot(nrm); };
+    const bool inside = side(a, b) > 0 && side(b, d) > 0 && side(d, a) > 0;
+    EXPECT_EQ(c.feature == MeshFeature::Face, inside) << trial;
+    if (c.feature == MeshFeature::Vertex) {
+      EXPECT_EQ(c.point, m.vertices[c.index]);
+    } else if (c.feature == MeshFeature::Edge) {
+      const auto& e = m.edges[c.index];
+      const Vec3 s = m.vertices[e.v0], t = m.vertices[e.v1];
+      EXPECT_NEAR((t - s).cross(c.point - s).norm(), 0.0, 1e-12) << "on its edge's line";
+    }
+    faces += c.feature == MeshFeature::Face;
+    edges += c.feature == MeshFeature::Edge;
+    vertices += c.feature == MeshFeature::Vertex;
+  }
+  EXPECT_GT(faces, 10);
+  EXPECT_GT(edges, 10);
+  EXPECT_GT(vertices, 10);
+}
+
+TEST(Mesh, ASphereOnAFlatMeshHasOneContactWhereverItLies) {
+  // A 4 x 4 grid of 32 triangles, whose shared edges and vertices (six triangles meet at some) lie everywhere under
+  // the sphere: one contact, as on an analytic plane: the normal straight down, the overlap r - z.
+  const TriangleMesh m = square_grid(1.0, 4);
+  const double r = 0.1;
+  std::vector<Vec3> at = {{0.25, 0.25, 0.09}, {0.25, 0.3, 0.09}, {0.3, 0.3, 0.09},  // a vertex, an edge, a diagonal
+                          {0.5, 0.5, 0.05},   {0.375, 0.4, 0.1}};
+  Rng rng(3);
+  for (int k = 0; k < 300; ++k) {  // anywhere, or snapped onto a grid line (an edge), or onto both (a vertex)
+    Vec3 x(0.15 + 0.7 * rng.uniform(), 0.15 + 0.7 * rng.uniform(), 0.02 + 0.07 * rng.uniform());
+    if (k % 3 >= 1) x.x() = 0.25 * std::round(x.x() / 0.25);
+    if (k % 3 == 2 && k % 2) x.y() = 0.25 * std::round(x.y() / 0.25);
+    at.push_back(x);
+  }
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const Vec3& x = at[k];
+    std::vector<MeshContact> c;
+    sphere_mesh_contacts(m, all(m), x, r, k % 2 ? 0.05 : 0.0, c);  // also with a reach beyond the surface
+    ASSERT_EQ(c.size(), 1u) << x.transpose();
+    EXPECT_NEAR((c[0].normal + Vec3::UnitZ()).norm(), 0.0, 1e-12) << x.transpose();
+    EXPECT_NEAR(c[0].overlap, r - x.z(), 1e-12);
+    EXPECT_NEAR((c[0].point - Vec3(x.x(), x.y(), 0.0)).norm(), 0.0, 1e-12);
+  }
+  // Beyond reach, none; within reach, the gap as a negative overlap.
+  std::vector<MeshContact> c;
+  sphere_mesh_contacts(m, all(m), Vec3(0.5, 0.5, 0.12), r, 0.0, c);
+  EXPECT_TRUE(c.empty());
+  sphere_mesh_contacts(m, all(m), Vec3(0.5, 0.5, 0.12), r, 0.05, c);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_NEAR(c[0].overlap, -0.02, 1e-12);
+}
+
+TEST(Mesh, ASphereAtABoxsFaceEdgeOrCornerHasOneContactTowardsItsNearestPoint) {
+  const TriangleMesh m = unit_cube();
+  const double r = 0.1;
+  struct Case {
+    Vec3 x, nearest;
+    MeshFeature feature;
+  };
+  const double s = 0.05 / std::sqrt(2.0), t = 0.05 / std::sqrt(3.0);
+  const std::vector<Case> cases = {
+      {{0.5, 0.5, 1.05}, {0.5, 0.5, 1.0}, MeshFeature::Edge},     // over the top face's diagonal
+      {{0.3, 0.6, 1.05}, {0.3, 0.6, 1.0}, MeshFeature::Face},     // over the top face
+      {{0.5, 1.0 + s, 1.0 + s}, {0.5, 1.0, 1.0}, MeshFeature::Edge},  // at the edge between top and back
+      {{1.0 + t, 1.0 + t, 1.0 + t}, {1.0, 1.0, 1.0}, MeshFeature::Vertex},  // at a corner
+      {{-t, -t, -t}, {0.0, 0.0, 0.0}, MeshFeature::Vertex}};
+  for (const Case& k : cases) {
+    std::vector<MeshContact> c;
+    sphere_mesh_contacts(m, all(m), k.x, r, 0.0, c);
+    ASSERT_EQ(c.size(), 1u) << k.x.transpose();
+    EXPECT_EQ(c[0].feature, k.feature) << k.x.transpose();
+    EXPECT_NEAR((c[0].point - k.nearest).norm(), 0.0, 1e-12) << k.x.transpose();
+    EXPECT_NEAR(c[0].overlap, 0.05, 1e-12) << k.x.transpose();
+    EXPECT_NEAR((c[0].normal - (k.nearest - k.x).normalized()).norm(), 0.0, 1e-12) << k.x.transpose();
+  }
+}
+
+TEST(Mesh, ASphereInAConcaveCornerHasAContactWithEachFace) {
+  // A floor (z = 0) and a wall (x = 0) meeting along the y axis; the sphere touches both.
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {0, 1, 1}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 5}, {0, 5, 4}};
+  m.build_topology();
+  std::vector<MeshContact> c;
+  sphere_mesh_contacts(m, all(m), Vec3(0.08, 0.5, 0.09), 0.1, 0.0, c);
+  ASSERT_EQ(c.size(), 2u);
+  const MeshContact& floor = c[0].normal.z() < -0.5 ? c[0] : c[1];
+  const MeshContact& wall = c[0].normal.z() < -0.5 ? c[1] : c[0];
+  EXPECT_NEAR((floor.normal + Vec3::UnitZ()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(floor.overlap, 0.01, 1e-12);
+  EXPECT_NEAR((wall.normal + Vec3::UnitX()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(wall.overlap, 0.02, 1e-12);
+}
+
+}  // namespace
