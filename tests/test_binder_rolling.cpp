@@ -113,6 +113,79 @@ TEST(BinderFilm, DissipatesAsItsViscosityImplies) {
   }
 }
 
+TEST(BinderFilm, BondSpringsFormUnstretchedActInParallelAndBreakBeyondTheFilms) {
+  // Wang et al. 2021's bond (their Fig. 3): normal and shear springs with their dashpots, in parallel with the
+  // elastic contact; formed unstretched where the films meet, broken beyond them, formed again unstretched.
+  const auto law = law_from_toml(kBinderKeys + "bond_normal_stiffness = 2.0e4\nbond_shear_stiffness = 1.0e4\n",
+                                 filmed(2e-5), filmed(3e-5));
+  EXPECT_EQ(law->history_size(), 8);
+  Driver d(*law, 2.5e-3, 1e-3, 1e-6);
+  EXPECT_FALSE(d.step(-6e-5).active);
+  // Formed at a gap of 40 um, approaching at 20 m/s: the springs unstretched, the dashpot alone (c_bn = 2).
+  const ContactResult& formed = d.step(-4e-5);
+  ASSERT_TRUE(formed.active);
+  EXPECT_DOUBLE_EQ(formed.normal_force, 2.0 * 20.0);
+  EXPECT_DOUBLE_EQ(formed.energy, 0.0);
+  // 10 um closer at 10 m/s, sliding 0.1 um at 0.1 m/s: k_bn 10 um + c_bn 10; -k_bs 0.1 um - c_bs 0.1.
+  const ContactResult& closer = d.step(-3e-5, 1e-7);
+  EXPECT_NEAR(closer.normal_force, 2e4 * 1e-5 + 2.0 * 10.0, 1e-12);
+  EXPECT_NEAR(closer.force.x(), -1e4 * 1e-7 - 1.0 * 0.1, 1e-12);
+  EXPECT_NEAR(closer.energy, 0.5 * 2e4 * 1e-10 + 0.5 * 1e4 * 1e-14, 1e-20);
+  EXPECT_DOUBLE_EQ(closer.stiffness, 2e4);
+  // Back to 5 um beyond where it formed, at 15 m/s: the spring pulls (tension); the shear spring holds its stretch.
+  const ContactResult& pulled = d.step(-4.5e-5, 1e-7);
+  EXPECT_NEAR(pulled.normal_force, -2e4 * 5e-6 - 2.0 * 15.0, 1e-12);
+  EXPECT_NEAR(pulled.force.x(), -1e4 * 1e-7, 1e-15);
+  // Touching: the linear contact in parallel (k_n 1e5, no dashpot at restitution 1) with the bond 45 um in.
+  const ContactResult& touch = d.step(1e-5, 1e-7);
+  EXPECT_NEAR(touch.normal_force, 1e5 * 1e-5 + 2e4 * 5e-5 + 2.0 * 55.0, 1e-9);
+  // Beyond the films: broken, nothing kept; formed again unstretched at 49 um.
+  EXPECT_FALSE(d.step(-5.1e-5, 1e-7).active);
+  const ContactResult& again = d.step(-4.9e-5, 1e-7);
+  ASSERT_TRUE(again.active);
+  EXPECT_DOUBLE_EQ(again.normal_force, 2.0 * 2.0);
+  EXPECT_DOUBLE_EQ(again.force.x(), 0.0);
+  // Without springs the law keeps its three-value history and acts as the dashpots alone (the test above).
+  EXPECT_EQ(law_from_toml(kBinderKeys, filmed(2e-5), filmed(3e-5))->history_size(), 3);
+}
+
+TEST(BinderFilm, ABondSpringOscillatesAtItsNaturalFrequencyAndItsRatioDampsIt) {
+  // Two spheres inside each other's films, not touching, the gap closing at v0: m* g'' = -k_bn (g - g0) - c_bn g'
+  // with c_bn = 2 zeta sqrt(k_bn m*), so g = g0 - v0 / w_d exp(-zeta w t) sin(w_d t), w = sqrt(k_bn / m*),
+  // w_d = w sqrt(1 - zeta^2), over two periods.
+  for (double zeta : {0.0, 0.05}) {
+    World w;
+    const double R = 5e-3, rho = 2500.0, t = 2e-5, k = 1e3, g0 = 2e-5, v0 = 1e-3;
+    add_material(w, "mastic", rho, 1e7, 0.3);
+    w.materials[0].film_thickness = t;
+    w.settings.gravity = Vec3::Zero();
+    BinderFilmLaw::Params p;
+    p.elastic = LinearLaw::Params{1e5, 2e4, 1.0, 0.5};
+    p.bond_normal_stiffness = k;
+    p.bond_normal_damping_ratio = zeta;
+    p.bond_shear_damping = 0.0;
+    w.interactions.set(0, 0, std::make_unique<BinderFilmLaw>(p, 0.0));
+    w.particles.add_sphere(Vec3(0, 0, 0), R, rho, 0, Vec3(0, 0, 0.5 * v0));
+    w.particles.add_sphere(Vec3(0, 0, 2 * R + g0), R, rho, 0, Vec3(0, 0, -0.5 * v0));
+    const double m_eff = 0.5 * w.particles.mass[0];
+    const double om = std::sqrt(k / m_eff), od = om * std::sqrt(1.0 - zeta * zeta), amp = v0 / od;
+    const double dt = 1e-6;
+    w.initialize(dt);
+    double worst = 0.0;
+    const int steps = static_cast<int>(2.0 * 2.0 * kPi / od / dt);
+    for (int s = 1; s <= steps; ++s) {
+      w.step();
+      const double time = s * dt;
+      const double gap = (w.particles.x[1] - w.particles.x[0]).norm() - 2 * R;
+      const double want = g0 - amp * std::exp(-zeta * om * time) * std::sin(od * time);
+      worst = std::max(worst, std::abs(gap - want));
+    }
+    std::printf("zeta %.2f: period %.4g ms, worst gap error %.3g of the amplitude\n", zeta, 2e3 * kPi / od,
+                worst / amp);
+    EXPECT_LT(worst, 2e-3 * amp) << "zeta " << zeta;
+  }
+}
+
 TEST(BinderFilm, FilmThicknessFromBinderContent) {
   // Equal spheres: 4/3 pi ((R + t)^3 - R^3) N = V_b with V_b / V_p = P / (1 - P) rho_p / rho_b.
   const double R = 4e-3, rho = 2650, P = 0.058, rho_b = 1030;  // Wang et al. 2025: 5.8 % binder
@@ -290,6 +363,7 @@ TEST(ContactLaws, MirroredHistoryContinuesTheContactSeenFromJ) {
       "cs_kelvin = 1e3\nks_maxwell = 2e4\ncs_maxwell = 1e4\nfriction = 0.9\nrolling_friction = 0.1\n"
       "rolling_model = \"epsd\"\n",
       kBinderKeys,
+      kBinderKeys + "bond_normal_stiffness = 2.0e4\nbond_shear_stiffness = 1.0e4\n",
   };
   for (const std::string& keys : laws) {
     const auto law = law_from_toml(keys, m, m);
