@@ -1,6 +1,6 @@
 // Triangle meshes: STL reading (binary and ASCII, errors with file and line), placement, closest points against a
-// brute-force search, and a sphere's contacts, one per convex patch (flat surfaces over shared edges and vertices,
-// a box's faces, edges and corners, a concave corner).
+// brute-force search, a sphere's contacts, one per convex patch (flat surfaces over shared edges and vertices, a
+// box's faces, edges and corners, a concave corner), and the built-in shapes (box, auger) against their closed forms.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +9,7 @@
 
 #include "pavedem/core/rng.hpp"
 #include "pavedem/geometry/mesh.hpp"
+#include "pavedem/geometry/shapes.hpp"
 
 namespace {
 
@@ -170,8 +171,11 @@ TEST(Mesh, ASphereOnAFlatMeshHasOneContactWhereverItLies) {
   // the sphere: one contact, as on an analytic plane: the normal straight down, the overlap r - z.
   const TriangleMesh m = square_grid(1.0, 4);
   const double r = 0.1;
-  std::vector<Vec3> at = {{0.25, 0.25, 0.09}, {0.25, 0.3, 0.09}, {0.3, 0.3, 0.09},  // a vertex, an edge, a diagonal
-                          {0.5, 0.5, 0.05},   {0.375, 0.4, 0.1}};
+  std::vector<Vec3> at = {{0.25, 0.25, 0.09},
+                          {0.25, 0.3, 0.09},
+                          {0.3, 0.3, 0.09},  // a vertex, an edge, a diagonal
+                          {0.5, 0.5, 0.05},
+                          {0.375, 0.4, 0.1}};
   Rng rng(3);
   for (int k = 0; k < 300; ++k) {  // anywhere, or snapped onto a grid line (an edge), or onto both (a vertex)
     Vec3 x(0.15 + 0.7 * rng.uniform(), 0.15 + 0.7 * rng.uniform(), 0.02 + 0.07 * rng.uniform());
@@ -206,9 +210,9 @@ TEST(Mesh, ASphereAtABoxsFaceEdgeOrCornerHasOneContactTowardsItsNearestPoint) {
   };
   const double s = 0.05 / std::sqrt(2.0), t = 0.05 / std::sqrt(3.0);
   const std::vector<Case> cases = {
-      {{0.5, 0.5, 1.05}, {0.5, 0.5, 1.0}, MeshFeature::Edge},     // over the top face's diagonal
-      {{0.3, 0.6, 1.05}, {0.3, 0.6, 1.0}, MeshFeature::Face},     // over the top face
-      {{0.5, 1.0 + s, 1.0 + s}, {0.5, 1.0, 1.0}, MeshFeature::Edge},  // at the edge between top and back
+      {{0.5, 0.5, 1.05}, {0.5, 0.5, 1.0}, MeshFeature::Edge},               // over the top face's diagonal
+      {{0.3, 0.6, 1.05}, {0.3, 0.6, 1.0}, MeshFeature::Face},               // over the top face
+      {{0.5, 1.0 + s, 1.0 + s}, {0.5, 1.0, 1.0}, MeshFeature::Edge},        // at the edge between top and back
       {{1.0 + t, 1.0 + t, 1.0 + t}, {1.0, 1.0, 1.0}, MeshFeature::Vertex},  // at a corner
       {{-t, -t, -t}, {0.0, 0.0, 0.0}, MeshFeature::Vertex}};
   for (const Case& k : cases) {
@@ -237,6 +241,74 @@ TEST(Mesh, ASphereInAConcaveCornerHasAContactWithEachFace) {
   EXPECT_NEAR(floor.overlap, 0.01, 1e-12);
   EXPECT_NEAR((wall.normal + Vec3::UnitX()).norm(), 0.0, 1e-12);
   EXPECT_NEAR(wall.overlap, 0.02, 1e-12);
+}
+
+/// Volume enclosed by a closed mesh, by the divergence theorem: sum of v0 . (v1 x v2) / 6 (positive when the
+/// normals point outwards).
+double enclosed_volume(const TriangleMesh& m) {
+  double v = 0.0;
+  for (const auto& t : m.triangles) v += m.vertices[t[0]].dot(m.vertices[t[1]].cross(m.vertices[t[2]])) / 6.0;
+  return v;
+}
+
+TEST(Shapes, ABoxIsClosedWithOutwardNormalsItsAreaAndVolume) {
+  const TriangleMesh b = box_mesh(0.3, 0.2, 0.05);
+  ASSERT_EQ(b.triangles.size(), 12u);
+  for (const auto& e : b.edges) EXPECT_EQ(e.faces.size(), 2u);  // closed
+  EXPECT_NEAR(enclosed_volume(b), 0.3 * 0.2 * 0.05, 1e-15);
+  EXPECT_NEAR(b.surface_area(), 2.0 * (0.3 * 0.2 + 0.2 * 0.05 + 0.3 * 0.05), 1e-15);
+  for (std::size_t t = 0; t < b.triangles.size(); ++t) {  // each normal points away from the centre
+    const Vec3 mid =
+        (b.vertices[b.triangles[t][0]] + b.vertices[b.triangles[t][1]] + b.vertices[b.triangles[t][2]]) / 3;
+    EXPECT_GT(b.normals[t].dot(mid), 0.0) << t;
+  }
+  // A sphere on its top face meets it as it would an analytic plane.
+  std::vector<MeshContact> c;
+  sphere_mesh_contacts(b, all(b), Vec3(0.01, -0.02, 0.025 + 0.009), 0.01, 0.0, c);
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_NEAR(c[0].overlap, 0.001, 1e-15);
+  EXPECT_NEAR((c[0].normal + Vec3::UnitZ()).norm(), 0.0, 1e-12);
+  EXPECT_THROW(box_mesh(0.3, 0.0, 0.05), InputError);
+}
+
+TEST(Shapes, AnAugersFlightConvergesToTheHelicoidAndItsShaftIsAClosedTube) {
+  // Two and a half turns of a 0.2 m flight round a 0.05 m shaft at a 0.3 m pitch: the mesh's area against the
+  // helicoid's closed form plus the polygonal tube's own (its sides and caps, exact for the polygon), the error
+  // falling as the square of the segments per turn; the shaft encloses the polygon's area x its length.
+  const double r0 = 0.05, r1 = 0.2, pitch = 0.3, length = 0.75;
+  double before = 0.0;
+  for (int n : {24, 48, 96}) {
+    const TriangleMesh a = auger_mesh(r0, r1, pitch, length, n);
+    const double tube = n * 2.0 * r0 * std::sin(kPi / n) * length + n * r0 * r0 * std::sin(2.0 * kPi / n);
+    const double flight = helicoid_turn_area(r0, r1, pitch) * length / pitch;
+    const double error = std::abs(a.surface_area() - tube - flight) / flight;
+    std::printf("%d segments a turn: flight area error %.3g\n", n, error);
+    EXPECT_LT(error, 10.0 / (n * n));
+    if (before > 0.0) {
+      EXPECT_LT(error, before / 3.0) << n;
+    }
+    before = error;
+    // The shaft is closed (its edges shared by two triangles) and encloses the polygon's area x the length; the
+    // flight's outer and inner rims are open.
+    TriangleMesh shaft;
+    shaft.vertices = a.vertices;
+    shaft.triangles.assign(a.triangles.end() - 4 * n, a.triangles.end());
+    shaft.build_topology();
+    for (const auto& e : shaft.edges) EXPECT_EQ(e.faces.size(), 2u);
+    EXPECT_NEAR(enclosed_volume(shaft), 0.5 * n * r0 * r0 * std::sin(2.0 * kPi / n) * length, 1e-14);
+  }
+  // A point of the flight: at angle theta the helix is at x = pitch theta / (2 pi), right-handed about +x.
+  const TriangleMesh a = auger_mesh(r0, r1, pitch, length, 48);
+  auto nearest = [&](const Vec3& p) {
+    double d = INFINITY;
+    for (const Vec3& v : a.vertices) d = std::min(d, (v - p).norm());
+    return d;
+  };
+  EXPECT_LT(nearest(Vec3(0.0, r1, 0.0)), 1e-15);          // the rim at the start
+  EXPECT_LT(nearest(Vec3(pitch / 4.0, 0.0, r1)), 1e-15);  // a quarter turn on (12 of 48 steps)
+  EXPECT_GT(nearest(Vec3(pitch / 4.0, 0.0, -r1)), 0.1);   // not the left-handed one
+  EXPECT_THROW(auger_mesh(0.2, 0.1, pitch, length), InputError);
+  EXPECT_THROW(auger_mesh(r0, r1, pitch, length, 4), InputError);
 }
 
 }  // namespace

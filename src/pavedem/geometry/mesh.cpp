@@ -102,8 +102,7 @@ TriangleMesh parse_binary(const std::string& bytes, const std::string& source, s
   for (std::uint32_t t = 0; t < n; ++t) {
     const char* p = bytes.data() + 84 + 50 * static_cast<std::size_t>(t) + 12;  // past the facet's normal
     std::array<Vec3, 3> v;
-    for (int k = 0; k < 3; ++k)
-      v[k] = Vec3(read_f32(p + 12 * k), read_f32(p + 12 * k + 4), read_f32(p + 12 * k + 8));
+    for (int k = 0; k < 3; ++k) v[k] = Vec3(read_f32(p + 12 * k), read_f32(p + 12 * k + 4), read_f32(p + 12 * k + 8));
     b.add(v);
   }
   return finish(b, source);
@@ -185,9 +184,10 @@ TriangleMesh parse_stl(const std::string& bytes, const std::string& source) {
   const std::size_t first = bytes.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && bytes.compare(first, 5, "solid") == 0) return parse_ascii(bytes, source);
   if (bytes.size() >= 84)
-    throw InputError(fmt::format("{}: neither an ASCII STL (it does not begin with 'solid') nor a binary one ({} "
-                                 "bytes, where its count of triangles needs 84 + 50 x that count)",
-                                 source, bytes.size()));
+    throw InputError(
+        fmt::format("{}: neither an ASCII STL (it does not begin with 'solid') nor a binary one ({} "
+                    "bytes, where its count of triangles needs 84 + 50 x that count)",
+                    source, bytes.size()));
   throw InputError(fmt::format("{}: not an STL file ({} bytes)", source, bytes.size()));
 }
 

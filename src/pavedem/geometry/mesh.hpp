@@ -58,10 +58,10 @@ ClosestPoint closest_point(const TriangleMesh& mesh, int t, const Vec3& x);
 
 /// A contact of a sphere with a mesh.
 struct MeshContact {
-  Vec3 point = Vec3::Zero();   ///< the mesh's point nearest the sphere's centre, m
+  Vec3 point = Vec3::Zero();    ///< the mesh's point nearest the sphere's centre, m
   Vec3 normal = Vec3::UnitZ();  ///< unit, from the sphere's centre towards the mesh (as Wall::probe gives it)
-  double overlap = 0.0;        ///< > 0 interpenetration, m (negative: a gap within reach)
-  int triangle = 0;            ///< a triangle the point lies on
+  double overlap = 0.0;         ///< > 0 interpenetration, m (negative: a gap within reach)
+  int triangle = 0;             ///< a triangle the point lies on
   MeshFeature feature = MeshFeature::Face;
   int index = 0;  ///< the feature's index, as in ClosestPoint
 };
