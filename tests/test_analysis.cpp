@@ -206,6 +206,12 @@ TEST(AnalysisCompaction, PaverMeasures) {
   const Vec3 m = mean_angular_velocity({Vec3(1, 2, 3), Vec3(3, 2, -1)});
   EXPECT_TRUE(m.isApprox(Vec3(2, 2, 1)));
   EXPECT_NEAR(combined_angular_velocity(m), 3.0, 1e-12);
+  // Per particle first (Liu et al. 2022): sqrt(14) and sqrt(14), whose mean is not the mean vector's length 3; two
+  // particles turning oppositely have a mean vector of zero but turn all the same.
+  EXPECT_NEAR(mean_combined_angular_velocity({Vec3(1, 2, 3), Vec3(3, 2, -1)}), std::sqrt(14.0), 1e-12);
+  EXPECT_NEAR(mean_combined_angular_velocity({Vec3(0, 0, 2), Vec3(0, 0, -2)}), 2.0, 1e-12);
+  EXPECT_EQ(combined_angular_velocity(mean_angular_velocity({Vec3(0, 0, 2), Vec3(0, 0, -2)})), 0.0);
+  EXPECT_EQ(mean_combined_angular_velocity({}), 0.0);
 }
 
 TEST(AnalysisSensorFile, ReadsAGoodFileAndGroupsSensors) {

@@ -56,6 +56,12 @@ Vec3 mean_angular_velocity(const std::vector<Vec3>& omega) {
   return omega.empty() ? s : Vec3(s / static_cast<double>(omega.size()));
 }
 
+double mean_combined_angular_velocity(const std::vector<Vec3>& omega) {
+  double s = 0.0;
+  for (const Vec3& w : omega) s += w.norm();
+  return omega.empty() ? 0.0 : s / static_cast<double>(omega.size());
+}
+
 double effective_rotation(const std::vector<double>& t, const std::vector<double>& w, double* signed_out) {
   double area = 0.0, net = 0.0;
   for (std::size_t k = 1; k < t.size() && k < w.size(); ++k) {

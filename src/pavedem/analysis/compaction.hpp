@@ -30,6 +30,10 @@ Volumetrics volumetrics(const std::vector<GyrationPoint>& points, int n_ini = 8,
 Vec3 mean_angular_velocity(const std::vector<Vec3>& omega);
 /// The combined value of a per-axis mean: its length, sqrt(wx^2 + wy^2 + wz^2).
 inline double combined_angular_velocity(const Vec3& mean) { return mean.norm(); }
+/// Liu et al. 2022's combined angular velocity, per particle and then averaged: the mean over the particles of
+/// sqrt(wx^2 + wy^2 + wz^2) of each (never below the length of the mean vector; equal only when every particle
+/// turns alike), rad/s; 0 for none.
+double mean_combined_angular_velocity(const std::vector<Vec3>& omega);
 
 /// Effective rotation of Wang et al. 2021 (section 4.3): the area between the curve of the mean angular velocity
 /// about one axis and the time axis, integral of |w(t)| dt by the trapezoidal rule (rad); `signed_out`, when given,
