@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -37,6 +38,38 @@ std::vector<std::string> split_cells(const std::string& line) {
     at = comma + 1;
   }
   return cells;
+}
+
+std::string at(const std::string& source, std::size_t line, int column) {
+  if (!line) return source;
+  return column ? fmt::format("{}:{}:{}", source, line, column) : fmt::format("{}:{}", source, line);
+}
+
+int column_of(const std::vector<std::string>& header, const std::string& name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  return it == header.end() ? 0 : static_cast<int>(it - header.begin()) + 1;
+}
+
+CellTable read_cells(const std::string& text) {
+  CellTable t;
+  std::istringstream lines(text);
+  std::size_t line_no = 0;
+  for (std::string line; std::getline(lines, line);) {
+    ++line_no;
+    const std::string s = trim(line);
+    if (s.empty() || s[0] == '#') continue;
+    if (t.header.empty()) {
+      t.header = split_cells(s);
+      t.header_line = line_no;
+      continue;
+    }
+    CellTable::Row r{line_no, split_cells(s), {}};
+    if (r.cells.size() != t.header.size())
+      r.problem =
+          fmt::format("{} cells where the header (line {}) has {}", r.cells.size(), t.header_line, t.header.size());
+    t.rows.push_back(std::move(r));
+  }
+  return t;
 }
 
 bool parse_number(const std::string& cell, double& x) {

@@ -15,6 +15,26 @@ std::string trim(const std::string& s);
 std::vector<std::string> split_cells(const std::string& line);
 /// The cell as a finite number, the whole cell being one (a leading '+' allowed); false otherwise.
 bool parse_number(const std::string& cell, double& x);
+/// "FILE:LINE", "FILE:LINE:COLUMN" for a column > 0, or "FILE" for line 0 (a point not read from the file).
+std::string at(const std::string& source, std::size_t line, int column = 0);
+/// The 1-based column of `name` in `header`, 0 when it has none.
+int column_of(const std::vector<std::string>& header, const std::string& name);
+
+/// A lab file's table of comma-separated cells: the first line that is not blank or a '#' comment is the header,
+/// the others are rows. A row whose count of cells is not the header's keeps its problem ("N cells where the header
+/// (line H) has M"), which the reader reports in its place among the others.
+struct CellTable {
+  struct Row {
+    std::size_t line = 0;
+    std::vector<std::string> cells;
+    std::string problem;  ///< empty when the row has the header's count of cells
+  };
+  std::vector<std::string> header;  ///< empty when the file has no header line
+  std::size_t header_line = 0;
+  std::vector<Row> rows;
+};
+CellTable read_cells(const std::string& text);
+
 /// How many errors one message lists; the rest are counted.
 inline constexpr std::size_t kMaxErrors = 20;
 

@@ -32,49 +32,37 @@ CompactionLab parse_compaction_lab(const std::string& text, const std::string& s
   lab.source = source;
   ErrorList errors;
   auto error = [&](std::size_t line, int column, const std::string& msg) {
-    errors.add(column ? fmt::format("{}:{}:{}: {}", source, line, column, msg)
-                      : fmt::format("{}:{}: {}", source, line, msg));
+    errors.add(fmt::format("{}: {}", at(source, line, column), msg));
   };
-  std::istringstream lines(text);
-  std::vector<std::string> header;
-  std::size_t header_line = 0, line_no = 0;
-  int c_gyr = 0, c_val = 0, c_w = 0;  // 1-based columns
-  for (std::string line; std::getline(lines, line);) {
-    ++line_no;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    if (header.empty()) {
-      header = split_cells(t);
-      header_line = line_no;
-      auto column = [&](const char* name) {
-        const auto it = std::find(header.begin(), header.end(), name);
-        return it == header.end() ? 0 : static_cast<int>(it - header.begin()) + 1;
-      };
-      c_gyr = column("gyration");
-      c_val = column("gmm_percent");
-      lab.quantity = "gmm_percent";
-      if (!c_val) {
-        c_val = column("height_mm");
-        lab.quantity = "height_mm";
-      }
-      c_w = column("weight");
-      if (!c_gyr || !c_val)
-        throw InputError(fmt::format(
-            "{}:{}: missing column{} {} (the header has: {}); a lab compaction file needs the columns gyration and "
-            "gmm_percent or height_mm (and optionally weight)",
-            source, line_no, !c_gyr && !c_val ? "s" : "",
-            !c_gyr && !c_val ? "'gyration', 'gmm_percent' or 'height_mm'"
-            : !c_gyr         ? "'gyration'"
-                             : "'gmm_percent' or 'height_mm'",
-            fmt::join(header, ", ")));
+  const CellTable table = read_cells(text);
+  const std::vector<std::string>& header = table.header;
+  if (header.empty())
+    throw InputError(fmt::format(
+        "{}: no header line; a lab compaction file starts with the columns gyration,gmm_percent (or height_mm)",
+        source));
+  const int c_gyr = column_of(header, "gyration"), c_w = column_of(header, "weight");  // 1-based columns
+  int c_val = column_of(header, "gmm_percent");
+  lab.quantity = "gmm_percent";
+  if (!c_val) {
+    c_val = column_of(header, "height_mm");
+    lab.quantity = "height_mm";
+  }
+  if (!c_gyr || !c_val)
+    throw InputError(fmt::format(
+        "{}: missing column{} {} (the header has: {}); a lab compaction file needs the columns gyration and "
+        "gmm_percent or height_mm (and optionally weight)",
+        at(source, table.header_line), !c_gyr && !c_val ? "s" : "",
+        !c_gyr && !c_val ? "'gyration', 'gmm_percent' or 'height_mm'"
+        : !c_gyr         ? "'gyration'"
+                         : "'gmm_percent' or 'height_mm'",
+        fmt::join(header, ", ")));
+  for (const CellTable::Row& row : table.rows) {
+    const std::size_t line_no = row.line;
+    if (!row.problem.empty()) {
+      error(line_no, 0, row.problem);
       continue;
     }
-    const std::vector<std::string> cells = split_cells(t);
-    if (cells.size() != header.size()) {
-      error(line_no, 0,
-            fmt::format("{} cells where the header (line {}) has {}", cells.size(), header_line, header.size()));
-      continue;
-    }
+    const std::vector<std::string>& cells = row.cells;
     double g = 0.0, v = 0.0, w = 1.0;
     bool ok = true;
     const std::string& gc = cells[c_gyr - 1];
@@ -110,10 +98,6 @@ CompactionLab parse_compaction_lab(const std::string& text, const std::string& s
     lab.weights.push_back(w);
     lab.lines.push_back(line_no);
   }
-  if (header.empty())
-    throw InputError(fmt::format(
-        "{}: no header line; a lab compaction file starts with the columns gyration,gmm_percent (or height_mm)",
-        source));
   errors.throw_if_any();
   if (lab.gyrations.empty()) throw InputError(fmt::format("{}: no data rows after the header", source));
   double wsum = 0.0;

@@ -37,11 +37,6 @@ std::string value_problem(int k, double v) {
   }
 }
 
-/// "FILE:LINE" (or "FILE" for a point not read from a file).
-std::string at_line(const std::string& source, std::size_t line) {
-  return line ? fmt::format("{}:{}", source, line) : source;
-}
-
 std::string column_name(const ModulusData& d, int k) {
   return fmt::format("column '{}' (column {})", kModulusColumns[k], d.columns[k]);
 }
@@ -240,59 +235,43 @@ ModulusData parse_modulus_csv(const std::string& text, const std::string& source
   d.source = source;
   ErrorList errors;
   auto error = [&](std::size_t line, const std::string& msg) {
-    errors.add(fmt::format("{}: {}", at_line(source, line), msg));
+    errors.add(fmt::format("{}: {}", at(source, line), msg));
   };
-  std::istringstream lines(text);
-  std::vector<std::string> header;
-  std::size_t header_line = 0, line_no = 0;
-  for (std::string line; std::getline(lines, line);) {
-    ++line_no;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    if (header.empty()) {
-      header = split_cells(t);
-      header_line = line_no;
-      std::vector<std::string> missing;
-      for (int k = 0; k < 4; ++k) {
-        const auto it = std::find(header.begin(), header.end(), kModulusColumns[k]);
-        if (it == header.end())
-          missing.push_back(kModulusColumns[k]);
-        else
-          d.columns[k] = static_cast<int>(it - header.begin()) + 1;
-      }
-      if (!missing.empty())
-        throw InputError(
-            fmt::format("{}: missing column{} '{}' (the header has: {}); a dynamic-modulus file needs "
-                        "the columns {}",
-                        at_line(source, line_no), missing.size() > 1 ? "s" : "", fmt::join(missing, "', '"),
-                        fmt::join(header, ", "), fmt::join(kModulusColumns, ",")));
-      continue;
-    }
-    const std::vector<std::string> cells = split_cells(t);
-    if (cells.size() != header.size()) {
-      error(line_no,
-            fmt::format("{} cells where the header (line {}) has {}", cells.size(), header_line, header.size()));
+  const CellTable table = read_cells(text);
+  const std::vector<std::string>& header = table.header;
+  if (header.empty())
+    throw InputError(fmt::format("{}: no header line; a dynamic-modulus file starts with the columns {}", source,
+                                 fmt::join(kModulusColumns, ",")));
+  std::vector<std::string> missing;
+  for (int k = 0; k < 4; ++k)
+    if (!(d.columns[k] = column_of(header, kModulusColumns[k]))) missing.push_back(kModulusColumns[k]);
+  if (!missing.empty())
+    throw InputError(
+        fmt::format("{}: missing column{} '{}' (the header has: {}); a dynamic-modulus file needs "
+                    "the columns {}",
+                    at(source, table.header_line), missing.size() > 1 ? "s" : "", fmt::join(missing, "', '"),
+                    fmt::join(header, ", "), fmt::join(kModulusColumns, ",")));
+  for (const CellTable::Row& row : table.rows) {
+    if (!row.problem.empty()) {
+      error(row.line, row.problem);
       continue;
     }
     ModulusPoint p;
-    p.line = line_no;
+    p.line = row.line;
     double* value[4] = {&p.temperature_c, &p.frequency_hz, &p.modulus_mpa, &p.phase_deg};
     bool ok = true;
     for (int k = 0; k < 4; ++k) {
-      const std::string& cell = cells[d.columns[k] - 1];
+      const std::string& cell = row.cells[d.columns[k] - 1];
       if (!parse_number(cell, *value[k])) {
-        error(line_no, fmt::format("{}: '{}' is not a number", column_name(d, k), cell));
+        error(row.line, fmt::format("{}: '{}' is not a number", column_name(d, k), cell));
         ok = false;
       } else if (const std::string why = value_problem(k, *value[k]); !why.empty()) {
-        error(line_no, fmt::format("{}: {}", column_name(d, k), why));
+        error(row.line, fmt::format("{}: {}", column_name(d, k), why));
         ok = false;
       }
     }
     if (ok) d.points.push_back(p);
   }
-  if (header.empty())
-    throw InputError(fmt::format("{}: no header line; a dynamic-modulus file starts with the columns {}", source,
-                                 fmt::join(kModulusColumns, ",")));
   errors.throw_if_any();
   check_fittable(d);
   return d;
@@ -326,7 +305,7 @@ std::size_t min_points(std::size_t temperatures) {
 void check_fittable(const ModulusData& d) {
   ErrorList errors;
   auto error = [&](std::size_t line, const std::string& msg) {
-    errors.add(fmt::format("{}: {}", at_line(d.source, line), msg));
+    errors.add(fmt::format("{}: {}", at(d.source, line), msg));
   };
   for (const ModulusPoint& p : d.points) {
     const double v[4] = {p.temperature_c, p.frequency_hz, p.modulus_mpa, p.phase_deg};
