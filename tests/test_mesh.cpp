@@ -40,16 +40,10 @@ TriangleMesh square_grid(double a, int n) {
   return m;
 }
 
-/// The cube [0, 1]^3, two triangles a face, normals outwards.
+/// The cube [0, 1]^3, two triangles a face, normals outwards: the built-in box moved to the first octant.
 TriangleMesh unit_cube() {
-  TriangleMesh m;
-  for (int k = 0; k < 8; ++k) m.vertices.emplace_back(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    m.triangles.push_back({f[0], f[1], f[2]});
-    m.triangles.push_back({f[0], f[2], f[3]});
-  }
-  m.build_topology();
+  TriangleMesh m = box_mesh(1.0, 1.0, 1.0);
+  m.transform(1.0, Vec3::Zero(), Vec3(0.5, 0.5, 0.5));
   return m;
 }
 
