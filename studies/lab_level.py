@@ -47,6 +47,22 @@ def main():
             _, slope, r2 = ro.log_line(run, 4, min(32, last))
             table.append((label, gmm[0], gmm[1], gmm[8], gmm[last], last, slope, f"R^2 {r2:.2f}{stopped}"))
             curves += [(law, r["case"], *(r[k] for k in keys), n, g) for n, g in sorted(gmm.items())]
+    # Single runs to 100 gyrations (runs/lab_level_n100/NAME/, the commands in docs/validation.md), as far as they
+    # went.
+    single = os.path.join(ro.ROOT, "runs", "lab_level_n100")
+    for name in sorted(os.listdir(single)) if os.path.isdir(single) else []:
+        run = os.path.join(single, name)
+        gmm = ro.gmm_by_gyration(run)
+        if max(gmm, default=-1) < 8:
+            continue
+        last = max(gmm)
+        _, slope, r2 = ro.log_line(run, 4, min(100, last))
+        with open(os.path.join(run, "scene_used.toml")) as f:
+            head = [x[len("# with --set "):].strip() for x in f if x.startswith("# with --set ")]
+        label = f"single run {name}: " + ", ".join(h for h in head if "viscosity" in h)
+        table.append((label, gmm[0], gmm[1], gmm[8], gmm[last], last, slope, f"R^2 {r2:.2f}"))
+        curves += [("single", name, "", "", n, g) for n, g in sorted(gmm.items())]
+        legend[("single", name)] = f"Burger's, single run {name} (to N = {last})"
     lab = dict(lab_curve())
     b_lab = (lab[100] - lab[8]) / math.log10(100 / 8)
     print(f"lab-like: %Gmm {lab[1]:.2f} at N = 1, {lab[8]:.2f} at 8, {lab[32]:.2f} at 32; {b_lab:.2f} per decade")
@@ -65,9 +81,9 @@ def main():
     if plt is None:
         return
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    n_lab = [n for n in lab if n <= 32]
+    n_lab = [n for n in lab if n <= max([c[-2] for c in curves] + [32])]
     ax.plot(n_lab, [lab[n] for n in n_lab], "k--", lw=2, label="lab-like curve (synthetic)")
-    for law, style in (("hertz", "-"), ("burgers", ":")):
+    for law, style in (("hertz", "-"), ("burgers", ":"), ("single", "-.")):
         for case in sorted({c[1] for c in curves if c[0] == law}):
             pts = [(c[-2], c[-1]) for c in curves if c[0] == law and c[1] == case and c[-2] >= 1]
             ax.plot([p[0] for p in pts], [p[1] for p in pts], style, label=legend[(law, case)])
