@@ -67,20 +67,27 @@ TEST(BinderFilm, BondActsWithinTheFilmsAndBreaksBeyond) {
   EXPECT_TRUE(d.step(-4.9e-5).active);
 }
 
+/// A world without gravity of one material ("mastic", density rho, films of thickness t) whose contacts are the
+/// binder-film law of `p` (its elastic part a stiff lossless spring: k_n 1e5, k_t 2e4, friction 0.5).
+World filmed_world(double rho, double t, BinderFilmLaw::Params p) {
+  World w;
+  add_material(w, "mastic", rho, 1e7, 0.3);
+  w.materials[0].film_thickness = t;
+  w.settings.gravity = Vec3::Zero();
+  p.elastic = LinearLaw::Params{1e5, 2e4, 1.0, 0.5};
+  w.interactions.set(0, 0, std::make_unique<BinderFilmLaw>(p, 0.0));  // the film comes from prepare()
+  return w;
+}
+
 TEST(BinderFilm, DissipatesAsItsViscosityImplies) {
   // Two spheres (and a sphere and a wall) in the film range part with relative speed v0: m* dv = -c_bn ds, so they
   // leave the range of width h = t_a + t_b - g0 with v0 - c_bn h / m*, having dissipated m* (v0^2 - v1^2) / 2.
   for (bool wall : {false, true}) {
-    World w;
     const double R = 5e-3, rho = 2500.0, t = 2e-5, c = 0.05;
-    add_material(w, "mastic", rho, 1e7, 0.3);
-    w.materials[0].film_thickness = t;
-    w.settings.gravity = Vec3::Zero();
     BinderFilmLaw::Params p;
-    p.elastic = LinearLaw::Params{1e5, 2e4, 1.0, 0.5};
     p.bond_normal_damping = c;
     p.bond_shear_damping = c;
-    w.interactions.set(0, 0, std::make_unique<BinderFilmLaw>(p, 0.0));  // the film comes from prepare()
+    World w = filmed_world(rho, t, p);
     const double g0 = 1e-5, v0 = 0.1;
     double m_eff;
     if (wall) {
@@ -154,17 +161,11 @@ TEST(BinderFilm, ABondSpringOscillatesAtItsNaturalFrequencyAndItsRatioDampsIt) {
   // with c_bn = 2 zeta sqrt(k_bn m*), so g = g0 - v0 / w_d exp(-zeta w t) sin(w_d t), w = sqrt(k_bn / m*),
   // w_d = w sqrt(1 - zeta^2), over two periods.
   for (double zeta : {0.0, 0.05}) {
-    World w;
     const double R = 5e-3, rho = 2500.0, t = 2e-5, k = 1e3, g0 = 2e-5, v0 = 1e-3;
-    add_material(w, "mastic", rho, 1e7, 0.3);
-    w.materials[0].film_thickness = t;
-    w.settings.gravity = Vec3::Zero();
     BinderFilmLaw::Params p;
-    p.elastic = LinearLaw::Params{1e5, 2e4, 1.0, 0.5};
     p.bond_normal_stiffness = k;
     p.bond_normal_damping_ratio = zeta;
-    p.bond_shear_damping = 0.0;
-    w.interactions.set(0, 0, std::make_unique<BinderFilmLaw>(p, 0.0));
+    World w = filmed_world(rho, t, p);
     w.particles.add_sphere(Vec3(0, 0, 0), R, rho, 0, Vec3(0, 0, 0.5 * v0));
     w.particles.add_sphere(Vec3(0, 0, 2 * R + g0), R, rho, 0, Vec3(0, 0, -0.5 * v0));
     const double m_eff = 0.5 * w.particles.mass[0];
