@@ -131,17 +131,30 @@ TEST(Modulus, CovarianceOfAStraightLineIsTheTextbooks) {
 
 // ---- the master curve ------------------------------------------------------------------------------------------
 
+/// A mix-like master curve at 20 C (|E*| from 10^1.5 to 10^4.5 MPa) and quadratic shift factors, at four temperatures.
+const Sigmoid kMixSigmoid{1.5, 3.0, -0.8, -0.55};
+const Plan kMixPlan{{0.0, 10.0, 20.0, 35.0}, {0.1, 0.5, 1.0, 5.0, 10.0, 25.0}, {20.0, -0.14, 0.0009, 2}};
+
+/// Data on the sigmoid `s` through the plan's shift factors, without noise: the phase 30 deg, or (`kramers_kronig`)
+/// that of the approximate Kramers-Kronig relation, phase = 90 d log10|E*| / d log10 f.
+ModulusData sigmoid_data(const Sigmoid& s, const Plan& plan, const std::string& source, bool kramers_kronig) {
+  ModulusData d;
+  d.source = source;
+  for (double t : plan.temperatures)
+    for (double f : plan.frequencies) {
+      const double x = std::log10(f) + plan.shift.log10_shift(t), z = std::exp(s.beta + s.gamma * x);
+      const double phase = kramers_kronig ? 90.0 * (-s.alpha * s.gamma * z / ((1.0 + z) * (1.0 + z))) : 30.0;
+      d.points.push_back({t, f, std::pow(10.0, s.log10_modulus_mpa(x)), phase, 0});
+    }
+  return d;
+}
+
 TEST(Modulus, MasterCurveRecoveredFromDataMadeFromASigmoid) {
   // A mix-like master curve at 20 C (|E*| from 10^1.5 to 10^4.5 MPa) and quadratic shift factors, at four
   // temperatures: the fit must return the sigmoid and the shift polynomial (data without noise: to 1e-6).
-  const Sigmoid truth{1.5, 3.0, -0.8, -0.55};
-  const Plan plan{{0.0, 10.0, 20.0, 35.0}, {0.1, 0.5, 1.0, 5.0, 10.0, 25.0}, {20.0, -0.14, 0.0009, 2}};
-  ModulusData d;
-  d.source = "sigmoid";
-  for (double t : plan.temperatures)
-    for (double f : plan.frequencies)
-      d.points.push_back(
-          {t, f, std::pow(10.0, truth.log10_modulus_mpa(std::log10(f) + plan.shift.log10_shift(t))), 30.0, 0});
+  const Sigmoid truth = kMixSigmoid;
+  const Plan plan = kMixPlan;
+  const ModulusData d = sigmoid_data(truth, plan, "sigmoid", false);
   const MasterCurveFit m = fit_master_curve(d, 20.0);
   EXPECT_NEAR(m.sigmoid.delta, truth.delta, 1e-6);
   EXPECT_NEAR(m.sigmoid.alpha, truth.alpha, 1e-6);
@@ -262,16 +275,7 @@ TEST(Modulus, DepartureBandsWhereBurgersCannotFollowAMix) {
   // A mix-like master curve (|E*| over three decades) with the phase angle of the approximate Kramers-Kronig
   // relation, phase = 90 d log10|E*| / d log10 f: Burger's model, one relaxation time per element, cannot follow it,
   // and the bands must be exactly the runs of consecutive points (in reduced frequency) beyond the tolerances.
-  const Sigmoid s{1.5, 3.0, -0.8, -0.55};
-  const Plan plan{{0.0, 10.0, 20.0, 35.0}, {0.1, 0.5, 1.0, 5.0, 10.0, 25.0}, {20.0, -0.14, 0.0009, 2}};
-  ModulusData d;
-  d.source = "mix";
-  for (double t : plan.temperatures)
-    for (double f : plan.frequencies) {
-      const double x = std::log10(f) + plan.shift.log10_shift(t), z = std::exp(s.beta + s.gamma * x);
-      const double slope = -s.alpha * s.gamma * z / ((1.0 + z) * (1.0 + z));
-      d.points.push_back({t, f, std::pow(10.0, s.log10_modulus_mpa(x)), 90.0 * slope, 0});
-    }
+  const ModulusData d = sigmoid_data(kMixSigmoid, kMixPlan, "mix", true);
   const BurgersFit b = calibrate_modulus(d, 20.0).burgers;
   ASSERT_FALSE(b.departures.empty());
   std::size_t in_bands = 0;

@@ -24,7 +24,7 @@ import time
 import warnings
 
 from . import sweep
-from .sweep_table import csv_text, write_atomic
+from .sweep_table import csv_text, plan_main, write_atomic
 
 NOT_IDENTIFIABLE_SE = 2.0  # a parameter whose effect on the curve is under this many standard errors
 WITHIN_NOISE_SE = 2.0  # candidates within this many objective noise estimates of the best form the reported range
@@ -435,13 +435,8 @@ class Calibration:
 
 
 def main(argv):
-    if len(argv) != 2:
-        print("usage: python3 -m pavedem.calibrate DIR/calibration_plan.json (written by pavedem calibrate "
-              "compaction)", file=sys.stderr)
-        return 2
-    with open(argv[1]) as f:
-        plan = json.load(f)
-    return Calibration(plan).run()
+    return plan_main(argv, "python3 -m pavedem.calibrate DIR/calibration_plan.json (written by pavedem calibrate "
+                     "compaction)", Calibration)
 
 
 if __name__ == "__main__":

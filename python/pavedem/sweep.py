@@ -13,7 +13,6 @@ scene or pavedem version (or another sweep is running in it), 1 anything else (D
 """
 import ctypes
 import fcntl
-import json
 import logging
 import os
 import shutil
@@ -458,12 +457,8 @@ def write_run_files(out, name, files):
 
 
 def main(argv):
-    if len(argv) != 2:
-        print("usage: python3 -m pavedem.sweep DIR/sweep_plan.json (written by pavedem sweep)", file=sys.stderr)
-        return 2
-    with open(argv[1]) as f:
-        plan = json.load(f)
-    return Driver(plan).run()
+    return sweep_table.plan_main(argv, "python3 -m pavedem.sweep DIR/sweep_plan.json (written by pavedem sweep)",
+                                 Driver)
 
 
 if __name__ == "__main__":

@@ -8,8 +8,10 @@ read_sweep() gives the table as a DataFrame; the rest is what the sweep driver (
 """
 import csv
 import io
+import json
 import math
 import os
+import sys
 
 from . import runs
 from .runs import read_table
@@ -134,3 +136,14 @@ def read_sweep(path):
     if "message" in df:
         df["message"] = df["message"].fillna("")
     return df
+
+
+def plan_main(argv, usage, driver):
+    """The entry point of a driver that `pavedem` starts with its plan file (sweep_plan.json, calibration_plan.json):
+    runs driver(plan).run() and returns its exit code, or prints `usage` and returns 2 without one plan file."""
+    if len(argv) != 2:
+        print(f"usage: {usage}", file=sys.stderr)
+        return 2
+    with open(argv[1]) as f:
+        plan = json.load(f)
+    return driver(plan).run()
