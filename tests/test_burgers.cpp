@@ -11,6 +11,7 @@
 #include "law_util.hpp"
 #include "pavedem/contact/burgers.hpp"
 #include "pavedem/contact/hertz_hand.hpp"
+#include "pavedem/contact/hertz_mindlin.hpp"
 #include "pavedem/contact/rolling.hpp"
 #include "util.hpp"
 
@@ -531,4 +532,150 @@ TEST(Burgers, MixtureStepsTheSameWholeOrRunByRunAndOnTwoThreads) {
   EXPECT_TRUE(same_bits(ref.particles.x, two.particles.x));
   EXPECT_TRUE(same_bits(ref.particles.omega, two.particles.omega));
   EXPECT_FALSE(same_bits(ref.particles.x, burgers_mixture(10).particles.x)) << "the bed moved";
+}
+
+namespace {
+
+/// The law of `law()` with a skeleton of E* = `youngs_eff` past an overlap of `ratio` R*, undamped.
+BurgersLaw skeleton_law(double ratio, double youngs_eff) {
+  BurgersLaw::Params p = law().params();
+  p.skeleton.overlap_ratio = ratio;
+  p.skeleton.youngs_eff = youngs_eff;
+  return BurgersLaw(p);
+}
+
+/// Hertz's force 4/3 E* sqrt(R*) x^(3/2) on the overlap x past the skeleton's start.
+double skeleton_force(double youngs_eff, double reff, double x) {
+  return x > 0.0 ? 4.0 / 3.0 * youngs_eff * std::sqrt(reff) * std::pow(x, 1.5) : 0.0;
+}
+
+/// Steps the driver to the overlap at which the normal force is f0 (secant iterations on probes).
+void step_at_force(Driver& d, double f0) {
+  double u = d.overlap(), h = 1e-8;
+  for (int it = 0; it < 6; ++it) {
+    const double g0 = d.probe(u).normal_force, g1 = d.probe(u + h).normal_force;
+    const double next = u + (f0 - g0) / (g1 - g0) * h;
+    if (std::abs(next - u) < 1e-15) break;
+    h = std::max(1e-12, 0.1 * std::abs(next - u));
+    u = next;
+  }
+  d.step(u);
+}
+
+}  // namespace
+
+TEST(Burgers, SkeletonUnderAHeldOverlapAddsTheHertzForceToTheRelaxingSeriesModel) {
+  // A held overlap past the skeleton's start: the series model relaxes as its closed form, the skeleton keeps
+  // Hertz's force on the overlap beyond delta_s, so the force tends to that alone.
+  const double ratio = 0.1, es = 3e7, dt = 5e-4;
+  const BurgersLaw b = skeleton_law(ratio, es);
+  Driver d(b, kReff, kMeff, dt);
+  const double u0 = ratio * kReff + 1e-4;
+  const double hertz = skeleton_force(es, kReff, 1e-4);
+  double worst = 0.0;
+  const long steps = std::lround(12.0 / dt);
+  for (long s = 1; s <= steps; ++s) {
+    const ContactResult& r = d.step(u0);
+    const double t = s * dt;
+    worst = std::max(worst, std::abs(r.normal_force - hertz - relaxation(kNormal, u0, t - 0.5 * dt)) /
+                                (kNormal.k_maxwell * u0));
+    if (s == steps) {
+      EXPECT_NEAR(r.normal_force, hertz, 1e-3 * hertz);  // eight relaxation times (1 / |z1|): the skeleton alone
+      // The tangent stiffness has the skeleton's 2 E* a; the stored energy its 2/5 F x.
+      EXPECT_NEAR(r.stiffness - BurgersLaw::step_coefficients(kNormal, dt).inv_c,
+                  2.0 * es * std::sqrt(kReff * 1e-4), 1e-9 * r.stiffness);
+      EXPECT_GT(r.energy, 0.4 * hertz * 1e-4 * (1.0 - 1e-12));
+    }
+  }
+  std::printf("skeleton, held overlap: force error %.3g of K_m u0\n", worst);
+  EXPECT_LT(worst, 2e-4);
+  // Short of the skeleton's start it is the plain law, bit for bit.
+  const BurgersLaw bare = law();
+  Driver plain(bare, kReff, kMeff, dt), with(b, kReff, kMeff, dt);
+  for (int s = 1; s <= 100; ++s)
+    EXPECT_EQ(plain.step(0.9 * ratio * kReff * s / 100.0).normal_force,
+              with.step(0.9 * ratio * kReff * s / 100.0).normal_force);
+}
+
+TEST(Burgers, SkeletonStopsTheCreepWhereItAloneCarriesTheLoad) {
+  // Under a held force the plain law creeps without end (t / C_m). With the skeleton the overlap follows the
+  // creep's closed form until it reaches delta_s, then approaches delta_inf = delta_s + (3 F / (4 E* sqrt(R*)))^(2/3)
+  // from below and never passes it.
+  const double ratio = 0.1, es = 3e7, dt = 1e-3, f0 = 2.0;
+  const BurgersLaw b = skeleton_law(ratio, es);
+  const BurgersLaw bare = law();
+  Driver d(b, kReff, kMeff, dt), plain(bare, kReff, kMeff, dt);
+  const double ds = ratio * kReff;
+  const double bound = ds + std::pow(3.0 * f0 / (4.0 * es * std::sqrt(kReff)), 2.0 / 3.0);
+  double before = 0.0, prev = 0.0;
+  for (long s = 1; s <= 15000; ++s) {
+    step_at_force(d, f0);
+    step_at_force(plain, f0);
+    const double t = s * dt;
+    ASSERT_LE(d.overlap(), bound * (1.0 + 1e-9)) << t;
+    ASSERT_GE(d.overlap(), prev - 1e-15) << t;
+    prev = d.overlap();
+    if (d.overlap() < ds && t >= 0.05)
+      before = std::max(before, std::abs(d.overlap() - creep(kNormal, f0, t)) / creep(kNormal, f0, t));
+  }
+  std::printf("skeleton creep: %.4g of the bound at 15 s (plain law %.3g of it); before the skeleton, %.3g off\n",
+              d.overlap() / bound, plain.overlap() / bound, before);
+  EXPECT_GT(before, 0.0) << "the creep was measured before the skeleton took load";
+  EXPECT_LT(before, 1e-2);
+  EXPECT_NEAR(d.overlap(), bound, 1e-3 * bound);
+  EXPECT_GT(plain.overlap(), 4.0 * bound);  // the plain law went on
+}
+
+TEST(Burgers, SkeletonOfTheScenesKeysHoldsASphereOnAWallAtItsBound) {
+  // From the scene's keys: E* from the materials (mastic on steel), damped for e = 0.5. A sphere creeping on a wall
+  // under gravity comes to rest at the bound of the skeleton, with the particle's Rayleigh time in the time step.
+  const double R = 5e-2, m = 1e-2, rho = m / (4.0 / 3.0 * kPi * R * R * R);
+  World w;
+  add_material(w, "mastic", rho, 1e7, 0.3);
+  add_material(w, "steel", 7800, 2e11, 0.3);
+  const std::string keys = R"(model = "burgers"
+kn_kelvin = 2e4
+cn_kelvin = 2e3
+kn_maxwell = 5e4
+cn_maxwell = 2e4
+ks_kelvin = 1e4
+cs_kelvin = 1e3
+ks_maxwell = 2e4
+cs_maxwell = 1e4
+friction = 0.5
+skeleton_overlap_ratio = 0.001
+skeleton_restitution = 0.5
+)";
+  auto l = law_from_toml(keys, w.materials[0], w.materials[1]);
+  const auto& b = dynamic_cast<const BurgersLaw&>(*l);
+  const double es = hertz_moduli(w.materials[0], w.materials[1], 0.0).youngs_eff;
+  EXPECT_EQ(b.params().skeleton.youngs_eff, es);
+  EXPECT_GT(b.params().skeleton.damping, 0.0);
+  EXPECT_EQ(b.critical_time_step(w.materials[0], R, m), limited_rayleigh_time(w.materials[0], R, 0.0));
+  w.interactions = InteractionTable();
+  w.interactions.resize(2);
+  w.interactions.set(0, 1, std::move(l));
+  const double fn = 0.5;
+  w.settings.gravity = Vec3(0.0, 0.0, -fn / m);
+  w.settings.viscous_damping = 0.6 * std::sqrt(kNormal.k_maxwell / m);
+  w.walls.push_back(plane(Vec3::Zero(), Vec3::UnitZ(), 1));
+  w.particles.add_sphere(Vec3(0, 0, R), R, rho, 0);
+  w.initialize(5e-5);
+  while (w.time() < 20.0) w.step();
+  const double bound = 0.001 * R + std::pow(3.0 * fn / (4.0 * es * std::sqrt(R)), 2.0 / 3.0);
+  const double overlap = R - w.particles.x[0].z();
+  std::printf("skeleton on a wall: overlap %.6g of the bound\n", overlap / bound);
+  EXPECT_NEAR(overlap, bound, 1e-3 * bound);
+  // A restitution without the skeleton it damps is an error naming the key.
+  try {
+    law_from_toml("model = \"burgers\"\nkn_kelvin = 1\ncn_kelvin = 1\nkn_maxwell = 1\ncn_maxwell = 1\nks_kelvin = 1\n"
+                  "cs_kelvin = 1\nks_maxwell = 1\ncs_maxwell = 1\nskeleton_restitution = 0.5\n",
+                  w.materials[0], w.materials[0]);
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("keys.toml:10: key 'interaction.skeleton_restitution': only with "
+                                         "skeleton_overlap_ratio"),
+              std::string::npos)
+        << e.what();
+  }
 }

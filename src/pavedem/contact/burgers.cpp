@@ -6,11 +6,13 @@
 #include <string>
 
 #include "pavedem/config/section.hpp"
+#include "pavedem/contact/hertz_mindlin.hpp"
 #include "pavedem/contact/law_keys.hpp"
+#include "pavedem/contact/restitution.hpp"
 
 namespace pavedem {
 
-double BurgersLaw::critical_time_step(const Material&, double radius, double mass) const {
+double BurgersLaw::critical_time_step(const Material& particle, double radius, double mass) const {
   double k;
   if (p_.use_macro) {
     const double l = p_.macro.contact_length > 0.0 ? p_.macro.contact_length : 2.0 * radius;  // R* <= r
@@ -19,7 +21,8 @@ double BurgersLaw::critical_time_step(const Material&, double radius, double mas
   } else {
     k = std::max(p_.normal.k_maxwell, p_.shear.k_maxwell);
   }
-  return std::sqrt(mass / k);
+  const double series = std::sqrt(mass / k);
+  return p_.skeleton.overlap_ratio > 0.0 ? std::min(series, limited_rayleigh_time(particle, radius, 0.0)) : series;
 }
 
 namespace {
@@ -31,7 +34,7 @@ constexpr std::array<const char*, 4> kBurgersMacro = {"maxwell_modulus", "maxwel
 
 }  // namespace
 
-std::unique_ptr<ContactLaw> make_burgers(config::Section& s, const Material&, const Material&) {
+std::unique_ptr<ContactLaw> make_burgers(config::Section& s, const Material& a, const Material& b) {
   BurgersLaw::Params p;
   const char* first_micro = nullptr;
   const char* first_macro = nullptr;
@@ -78,6 +81,15 @@ std::unique_ptr<ContactLaw> make_burgers(config::Section& s, const Material&, co
   }
   p.friction = read_friction(s);
   p.tension = s.boolean("tension").value_or(false);
+  p.skeleton.overlap_ratio = s.number("skeleton_overlap_ratio", 0.0, pos);
+  if (p.skeleton.overlap_ratio > 0.0) {
+    p.skeleton.youngs_eff = hertz_moduli(a, b, 0.0).youngs_eff;
+    const double e = s.number("skeleton_restitution", 1.0, config::Range::left_open(0.0, 1.0));
+    p.skeleton.damping = hertz_damping_coefficient(e, RestitutionModel::Exact);
+  } else if (s.has("skeleton_restitution")) {
+    s.touch("skeleton_restitution");
+    s.error("skeleton_restitution", "only with skeleton_overlap_ratio (the skeleton it damps)");
+  }
   return std::make_unique<BurgersLaw>(p);
 }
 

@@ -15,6 +15,13 @@
 // contact length L = `contact_length` or, by default, 2 R* (R for two equal spheres, 2 R against a wall); shear values
 // are the normal ones / (2 (1 + nu)) with the mastic's Poisson ratio nu (docs/contact-laws.md).
 //
+// Skeleton (optional, `skeleton_overlap_ratio` s): the mastic's solid skeleton (its fine aggregate) in parallel with
+// the series model. Past an overlap delta_s = s R* it carries the Hertz force of the pair's E* on the overlap beyond
+// delta_s, F_sk = 4/3 E* sqrt(R*) (delta - delta_s)^(3/2), damped for `skeleton_restitution` as Hertz-Mindlin is
+// (c_H sqrt(S m*) v_n), never tensile. Under a held load the series model's force relaxes to zero, so a creeping
+// contact stops where the skeleton alone carries the load: delta_inf = delta_s + (3 F / (4 E* sqrt(R*)))^(2/3).
+// The shear cap is friction x the whole normal force.
+//
 // Every element of a contact is its law's value per unit of contact length times L, so a step's coefficients are
 // those of unit length scaled by L (1/C and D by L and 1/L, the others not at all): they are computed once per
 // time step (set_time_step(), or for an evaluation at another dt on the spot), and a contact costs one division.
@@ -23,6 +30,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pavedem/contact/hertz_physics.hpp"
 #include "pavedem/contact/pair_kernel.hpp"
 
 namespace pavedem {
@@ -45,12 +53,19 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
     double poisson_ratio = 0.0;      ///< nu of the mastic: shear values = normal / (2 (1 + nu))
     double contact_length = 0.0;     ///< L, m; 0 = 2 R* of each contact
   };
+  /// The mastic's skeleton in parallel (skeleton_overlap_ratio > 0).
+  struct Skeleton {
+    double overlap_ratio = 0.0;  ///< s: the skeleton carries load past an overlap of s R*; 0: no skeleton
+    double youngs_eff = 0.0;     ///< E* of the pair, Pa
+    double damping = 0.0;        ///< c_H of its damping force c_H sqrt(S m*) v_n (hertz_damping_coefficient())
+  };
   struct Params {
     Elements normal, shear;  ///< micro values (when !use_macro)
     bool use_macro = false;
     Macro macro;
     double friction = 0.0;  ///< Coulomb coefficient on the shear force
     bool tension = false;   ///< whether the normal force may turn tensile while the particles overlap
+    Skeleton skeleton;
   };
   /// The coefficients of one step of the trapezoidal update.
   struct Step {
@@ -78,6 +93,7 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
   }
   /// sqrt(m / K) with K the stiffer Maxwell spring (normal or shear) of a contact of this particle: within a step
   /// the series model is never stiffer than its Maxwell spring (1/C <= K_m). Macro input: K = E1 L, L at most 2 r.
+  /// With a skeleton, at most the Rayleigh time of the particle's material as well.
   double critical_time_step(const Material& particle, double radius, double mass) const override;
   const Params& params() const { return p_; }
   /// Keeps the coefficients of steps of dt for evaluations at that dt.
@@ -146,26 +162,39 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
     double fn = (dun + sn.kelvin * ukn - sn.d * fn0) * sn.inv_c;
     if (!p_.tension && fn < 0.0) fn = 0.0;
     ukn = sn.keep * ukn + sn.q * (fn + fn0);
+    double fsk = 0.0, ksk = 0.0, esk = 0.0;
+    const Skeleton& sk = p_.skeleton;
+    if (sk.overlap_ratio > 0.0) {
+      const double dc = k.overlap - sk.overlap_ratio * k.radius_eff;
+      if (dc > 0.0) {
+        ksk = hertz::normal_stiffness(sk.youngs_eff, hertz::contact_radius(k.radius_eff, dc));
+        const double elastic = ksk * dc * (2.0 / 3.0);
+        esk = 0.4 * elastic * dc;
+        fsk = std::max(0.0, elastic + sk.damping * std::sqrt(ksk * k.mass_eff) * vn);
+      }
+    }
+    const double total = fn + fsk;
     // Shear: the stored vectors are first turned into the current tangent plane, keeping their lengths.
     Vec3 fs0(h[0], h[1], h[2]), uks(h[3], h[4], h[5]);
     to_plane(n, fs0);
     to_plane(n, uks);
     const Vec3 vt = k.rel_velocity - n * vn;
     Vec3 fs = (vt * k.dt + ss.kelvin * uks - ss.d * fs0) * ss.inv_c;
-    const double cap = p_.friction * std::max(fn, 0.0), fs2 = fs.squaredNorm();
+    const double cap = p_.friction * std::max(total, 0.0), fs2 = fs.squaredNorm();
     if (fs2 > cap * cap) fs *= cap / std::sqrt(fs2);  // sliding: the slider carries the cap
     uks = ss.keep * uks + ss.q * (fs + fs0);
     h[0] = fs.x(), h[1] = fs.y(), h[2] = fs.z();
     h[3] = uks.x(), h[4] = uks.y(), h[5] = uks.z();
     h[6] = fn;
     h[7] = ukn;
-    out.force = -fn * n - fs;
+    out.force = -total * n - fs;
     out.torque = Vec3::Zero();
-    out.normal_force = fn;
-    out.stiffness = sn.inv_c;
-    out.damping = 0.0;  // the dashpots are inside inv_c
+    out.normal_force = total;
+    out.stiffness = sn.inv_c + ksk;
+    out.damping = sk.damping * std::sqrt(ksk * k.mass_eff);  // the series model's dashpots are inside inv_c
     out.energy = 0.5 * (fn * fn * u.inv_km_n * il + u.k_k_n * l * ukn * ukn + fs.squaredNorm() * u.inv_km_s * il +
-                        u.k_k_s * l * uks.squaredNorm());
+                        u.k_k_s * l * uks.squaredNorm()) +
+                 esk;
     out.active = true;
   }
 
@@ -186,7 +215,7 @@ class BurgersLaw final : public ContactLawImpl<BurgersLaw> {
 /// The registry's factory of `burgers` (contact/registry.cpp): either the eight micro values (kn_kelvin, cn_kelvin,
 /// kn_maxwell, cn_maxwell, ks_kelvin, cs_kelvin, ks_maxwell, cs_maxwell) or the mastic's macro values
 /// (maxwell_modulus, maxwell_viscosity, kelvin_modulus, kelvin_viscosity, mastic_poisson_ratio, contact_length),
-/// not both; friction; tension.
+/// not both; friction; tension; the skeleton (skeleton_overlap_ratio, skeleton_restitution).
 std::unique_ptr<ContactLaw> make_burgers(config::Section& s, const Material& a, const Material& b);
 
 }  // namespace pavedem
