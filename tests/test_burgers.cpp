@@ -577,13 +577,13 @@ TEST(Burgers, SkeletonUnderAHeldOverlapAddsTheHertzForceToTheRelaxingSeriesModel
   for (long s = 1; s <= steps; ++s) {
     const ContactResult& r = d.step(u0);
     const double t = s * dt;
-    worst = std::max(worst, std::abs(r.normal_force - hertz - relaxation(kNormal, u0, t - 0.5 * dt)) /
-                                (kNormal.k_maxwell * u0));
+    worst = std::max(
+        worst, std::abs(r.normal_force - hertz - relaxation(kNormal, u0, t - 0.5 * dt)) / (kNormal.k_maxwell * u0));
     if (s == steps) {
       EXPECT_NEAR(r.normal_force, hertz, 1e-3 * hertz);  // eight relaxation times (1 / |z1|): the skeleton alone
       // The tangent stiffness has the skeleton's 2 E* a; the stored energy its 2/5 F x.
-      EXPECT_NEAR(r.stiffness - BurgersLaw::step_coefficients(kNormal, dt).inv_c,
-                  2.0 * es * std::sqrt(kReff * 1e-4), 1e-9 * r.stiffness);
+      EXPECT_NEAR(r.stiffness - BurgersLaw::step_coefficients(kNormal, dt).inv_c, 2.0 * es * std::sqrt(kReff * 1e-4),
+                  1e-9 * r.stiffness);
       EXPECT_GT(r.energy, 0.4 * hertz * 1e-4 * (1.0 - 1e-12));
     }
   }
@@ -668,9 +668,10 @@ skeleton_restitution = 0.5
   EXPECT_NEAR(overlap, bound, 1e-3 * bound);
   // A restitution without the skeleton it damps is an error naming the key.
   try {
-    law_from_toml("model = \"burgers\"\nkn_kelvin = 1\ncn_kelvin = 1\nkn_maxwell = 1\ncn_maxwell = 1\nks_kelvin = 1\n"
-                  "cs_kelvin = 1\nks_maxwell = 1\ncs_maxwell = 1\nskeleton_restitution = 0.5\n",
-                  w.materials[0], w.materials[0]);
+    law_from_toml(
+        "model = \"burgers\"\nkn_kelvin = 1\ncn_kelvin = 1\nkn_maxwell = 1\ncn_maxwell = 1\nks_kelvin = 1\n"
+        "cs_kelvin = 1\nks_maxwell = 1\ncs_maxwell = 1\nskeleton_restitution = 0.5\n",
+        w.materials[0], w.materials[0]);
     ADD_FAILURE() << "loaded";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("keys.toml:10: key 'interaction.skeleton_restitution': only with "
