@@ -27,16 +27,8 @@ std::string expect_error(const std::string& bytes) {
 
 /// The square [0, a] x [0, a] at z = 0 cut into n x n cells of two triangles each, normals +z.
 TriangleMesh square_grid(double a, int n) {
-  TriangleMesh m;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) m.vertices.emplace_back(a * i / n, a * j / n, 0.0);
-  auto v = [&](int i, int j) { return j * (n + 1) + i; };
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i) {
-      m.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
-      m.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
-    }
-  m.build_topology();
+  TriangleMesh m = rectangle_mesh(a, a, n, n);
+  m.transform(1.0, Vec3::Zero(), Vec3(0.5 * a, 0.5 * a, 0.0));
   return m;
 }
 

@@ -5,12 +5,84 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
 #include <fmt/format.h>
 
 namespace pavedem {
+
+// ---- grid -----------------------------------------------------------------------------------------------------
+
+void TriangleGrid::build(const TriangleMesh& mesh) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  if (mesh.vertices.empty()) lo = hi = Vec3::Zero();
+  double size = 0.0;
+  for (const auto& t : mesh.triangles) {
+    const Vec3 a = mesh.vertices[t[0]], b = mesh.vertices[t[1]], c = mesh.vertices[t[2]];
+    size += (a.cwiseMax(b).cwiseMax(c) - a.cwiseMin(b).cwiseMin(c)).maxCoeff();
+  }
+  const Vec3 span = hi - lo;
+  cell = mesh.triangles.empty() ? 1.0 : size / static_cast<double>(mesh.triangles.size());
+  cell = std::max(cell, 1e-9 * std::max(1.0, span.maxCoeff()));
+  // At most about 2 million cells: coarser where the triangles are many and small in a large box.
+  const double cells = (span / cell + Vec3::Ones()).prod();
+  if (cells > 2e6) cell *= std::cbrt(cells / 2e6);
+  origin = lo;
+  for (int d = 0; d < 3; ++d) dims[d] = std::max(1, static_cast<int>(std::floor(span[d] / cell)) + 1);
+  const std::size_t nc = static_cast<std::size_t>(dims[0]) * dims[1] * dims[2];
+  std::vector<std::vector<int>> lists(nc);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Vec3 a = mesh.vertices[tri[0]], b = mesh.vertices[tri[1]], c = mesh.vertices[tri[2]];
+    std::array<int, 3> c0{}, c1{};
+    for (int d = 0; d < 3; ++d) {
+      c0[d] =
+          std::clamp(static_cast<int>(std::floor((std::min({a[d], b[d], c[d]}) - origin[d]) / cell)), 0, dims[d] - 1);
+      c1[d] =
+          std::clamp(static_cast<int>(std::floor((std::max({a[d], b[d], c[d]}) - origin[d]) / cell)), 0, dims[d] - 1);
+    }
+    for (int z = c0[2]; z <= c1[2]; ++z)
+      for (int y = c0[1]; y <= c1[1]; ++y)
+        for (int x = c0[0]; x <= c1[0]; ++x)
+          lists[(static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x].push_back(static_cast<int>(t));
+  }
+  start.assign(nc + 1, 0);
+  items.clear();
+  for (std::size_t k = 0; k < nc; ++k) {
+    items.insert(items.end(), lists[k].begin(), lists[k].end());
+    start[k + 1] = static_cast<int>(items.size());
+  }
+}
+
+void TriangleGrid::candidates(const Vec3& lo, const Vec3& hi, std::vector<int>& out) const {
+  out.clear();
+  std::array<int, 3> c0{}, c1{};
+  for (int d = 0; d < 3; ++d) {
+    const double a = std::floor((lo[d] - origin[d]) / cell), b = std::floor((hi[d] - origin[d]) / cell);
+    if (b < 0.0 || a > dims[d] - 1) return;  // the box misses the grid, so every triangle
+    c0[d] = static_cast<int>(std::max(a, 0.0));
+    c1[d] = static_cast<int>(std::min(b, static_cast<double>(dims[d] - 1)));
+  }
+  for (int z = c0[2]; z <= c1[2]; ++z)
+    for (int y = c0[1]; y <= c1[1]; ++y)
+      for (int x = c0[0]; x <= c1[0]; ++x) {
+        const std::size_t c = (static_cast<std::size_t>(z) * dims[1] + y) * dims[0] + x;
+        out.insert(out.end(), items.begin() + start[c], items.begin() + start[c + 1]);
+      }
+  if (c0 != c1) {
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
+}
+
+MeshWallShape::MeshWallShape(TriangleMesh m, std::string from) : mesh(std::move(m)), source(std::move(from)) {
+  grid.build(mesh);
+  lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const Vec3& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+}
 
 // ---- topology -------------------------------------------------------------------------------------------------
 
@@ -51,6 +123,25 @@ void TriangleMesh::transform(double scale, const Vec3& rotation_deg, const Vec3&
                  Quat(Eigen::AngleAxisd(rotation_deg.x() * d, Vec3::UnitX()));
   for (Vec3& v : vertices) v = q * (scale * v) + offset;
   for (Vec3& n : normals) n = (q * n).normalized();  // a positive scale keeps every normal's direction
+}
+
+std::string TriangleMesh::orientation_problem() const {
+  // Edge k of triangle t runs from vertex k to vertex k + 1; its direction along the stored edge (v0 < v1).
+  auto forward = [&](int t, int e) {
+    for (int k = 0; k < 3; ++k)
+      if (triangle_edges[t][k] == e) return triangles[t][k] == edges[e].v0;
+    return true;
+  };
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    const auto& f = edges[e].faces;
+    if (f.size() > 2)
+      return fmt::format("{} triangles share the edge between vertices {} and {} (at most two may)", f.size(),
+                         edges[e].v0, edges[e].v1);
+    if (f.size() == 2 && forward(f[0], static_cast<int>(e)) == forward(f[1], static_cast<int>(e)))
+      return fmt::format("triangles {} and {} share an edge but face opposite ways (one of them is inverted)", f[0],
+                         f[1]);
+  }
+  return "";
 }
 
 double TriangleMesh::surface_area() const {
@@ -258,21 +349,28 @@ void sphere_mesh_contacts(const TriangleMesh& mesh, const std::vector<int>& cand
                           double reach, std::vector<MeshContact>& out) {
   const double limit = r + reach;
   const double tol = 1e-10 * r;  // rounding in the distances of one point computed from two triangles
-  // An edge or a vertex stands for its patch only where no triangle that shares it comes nearer to the centre.
-  auto dominated = [&](const std::vector<int>& faces, double distance) {
-    return std::any_of(faces.begin(), faces.end(),
-                       [&](int f) { return closest_point(mesh, f, x).distance < distance - tol; });
+  // An edge or vertex stands for its patch only where no triangle that shares it comes nearer to the centre, nor
+  // as near (within rounding) on a feature of more dimensions: a centre just inside a face's edge is nearest that
+  // face, though the next triangle's edge is as near to within the square of the offset.
+  auto rank = [](MeshFeature f) { return f == MeshFeature::Face ? 2 : f == MeshFeature::Edge ? 1 : 0; };
+  auto dominated = [&](const std::vector<int>& faces, double distance, MeshFeature feature) {
+    return std::any_of(faces.begin(), faces.end(), [&](int f) {
+      const ClosestPoint o = closest_point(mesh, f, x);
+      return o.distance < distance - tol || (rank(o.feature) > rank(feature) && o.distance <= distance + tol);
+    });
   };
   const std::size_t first = out.size();
   for (int t : candidates) {
     const ClosestPoint c = closest_point(mesh, t, x);
     if (c.distance > limit) continue;
-    if (c.feature == MeshFeature::Edge && dominated(mesh.edges[c.index].faces, c.distance)) continue;
-    if (c.feature == MeshFeature::Vertex && dominated(mesh.vertex_faces[c.index], c.distance)) continue;
-    // An edge or vertex is reported once, by the first of its triangles.
-    if (c.feature != MeshFeature::Face &&
-        std::any_of(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(),
-                    [&](const MeshContact& m) { return m.feature == c.feature && m.index == c.index; }))
+    if (c.feature == MeshFeature::Edge && dominated(mesh.edges[c.index].faces, c.distance, c.feature)) continue;
+    if (c.feature == MeshFeature::Vertex && dominated(mesh.vertex_faces[c.index], c.distance, c.feature)) continue;
+    // An edge or vertex is reported once, by the first of its triangles; and a point that two triangles both
+    // claim by rounding (on their shared edge, one calls it its face, the other its edge) once.
+    if (std::any_of(out.begin() + static_cast<std::ptrdiff_t>(first), out.end(), [&](const MeshContact& m) {
+          return (c.feature != MeshFeature::Face && m.feature == c.feature && m.index == c.index) ||
+                 (m.point - c.point).squaredNorm() <= tol * tol;
+        }))
       continue;
     MeshContact m;
     m.point = c.point;

@@ -32,6 +32,35 @@ struct TriangleMesh {
   /// Scales about the origin, rotates about x, then y, then z (degrees, fixed axes), then moves by `offset` (m).
   void transform(double scale, const Vec3& rotation_deg, const Vec3& offset);
   double surface_area() const;
+  /// "" when every edge shared by two triangles is walked in opposite directions by them (a consistent
+  /// orientation, as an STL file's outward normals need); else which two triangles disagree, or which edge more
+  /// than two triangles share.
+  std::string orientation_problem() const;
+};
+
+/// The triangles of a mesh by cell of a uniform grid over its bounding box, for finding those near a point.
+struct TriangleGrid {
+  Vec3 origin = Vec3::Zero();  ///< the grid's lowest corner, m
+  double cell = 1.0;           ///< edge of a cubic cell, m
+  std::array<int, 3> dims{1, 1, 1};
+  std::vector<int> start, items;  ///< cell c's triangles: items[start[c] .. start[c + 1])
+
+  /// Cells of about the triangles' mean size (their bounding boxes' largest side), at most about 2 million in all.
+  void build(const TriangleMesh& mesh);
+  /// Every triangle whose bounding box may meet the box [lo, hi] (a superset), each once, ascending; appends to
+  /// `out` after clearing it.
+  void candidates(const Vec3& lo, const Vec3& hi, std::vector<int>& out) const;
+};
+
+/// A mesh wall's shape: its mesh where it stands at t = 0 (the wall's pose moves it) and the grid over it.
+struct MeshWallShape {
+  TriangleMesh mesh;
+  TriangleGrid grid;
+  Vec3 lo = Vec3::Zero(), hi = Vec3::Zero();  ///< bounding box of the vertices, m
+  std::string source;                         ///< where the mesh came from (a file's path), for messages
+
+  /// Builds the grid and the bounding box from `mesh` (topology built).
+  explicit MeshWallShape(TriangleMesh m, std::string from = "");
 };
 
 /// Reads an STL file, binary or ASCII (told apart by their content, not by the name). Errors are InputError naming

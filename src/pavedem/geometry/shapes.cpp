@@ -31,6 +31,21 @@ double helicoid_turn_area(double r0, double r1, double pitch) {
   return kPi * (f(r1) - f(r0));
 }
 
+TriangleMesh rectangle_mesh(double lx, double ly, int nx, int ny) {
+  TriangleMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i)
+      m.vertices.emplace_back(lx * (double(i) / nx - 0.5), ly * (double(j) / ny - 0.5), 0.0);
+  auto v = [&](int i, int j) { return j * (nx + 1) + i; };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      m.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+      m.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  m.build_topology();
+  return m;
+}
+
 TriangleMesh auger_mesh(double shaft_radius, double flight_radius, double pitch, double length, int segments) {
   if (!(shaft_radius > 0.0 && flight_radius > shaft_radius && pitch > 0.0 && length > 0.0))
     throw InputError(

@@ -11,6 +11,10 @@ namespace pavedem {
 /// normals outwards.
 TriangleMesh box_mesh(double lx, double ly, double lz);
 
+/// The rectangle [-lx/2, lx/2] x [-ly/2, ly/2] at z = 0 cut into nx x ny cells of two triangles each, normals +z:
+/// a base plate, or a flat surface whose contacts cross triangle edges and vertices.
+TriangleMesh rectangle_mesh(double lx, double ly, int nx, int ny);
+
 /// An auger along +x from x = 0 to x = `length`: a helical flight (a helicoid of zero thickness, the surface swept
 /// by the segment from radius `shaft_radius` to `flight_radius` turning once per `pitch` along x, right-handed for a
 /// positive pitch) round a shaft (the closed tube of `shaft_radius`, its two ends capped). `segments` per turn

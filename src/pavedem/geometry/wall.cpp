@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pavedem {
 
@@ -133,8 +134,39 @@ bool Wall::probe(const Vec3& x, double r, double reach, double& overlap, Vec3& n
       normal = outer ? Vec3(-out) : out;
       return true;
     }
+    case WallShape::Mesh: {
+      // The nearest point of the mesh (two-sided): the deepest contact, or the smallest gap.
+      thread_local std::vector<int> candidates;
+      const Vec3 x0 = to_initial(x);
+      const double range = r + std::max(reach, 0.0);
+      mesh->grid.candidates(x0 - Vec3::Constant(range), x0 + Vec3::Constant(range), candidates);
+      double best = std::numeric_limits<double>::infinity();
+      ClosestPoint nearest;
+      for (int t : candidates) {
+        const ClosestPoint c = closest_point(mesh->mesh, t, x0);
+        if (c.distance < best) best = c.distance, nearest = c, nearest.index = t;
+      }
+      if (!(best - r <= reach)) return false;
+      overlap = r - best;
+      const Vec3 to = nearest.point - x0;
+      normal = orientation * (best > 1e-14 * r ? Vec3(to / best) : Vec3(-mesh->mesh.normals[nearest.index]));
+      return true;
+    }
   }
   return false;
+}
+
+void Wall::mesh_contacts(const Vec3& x, double r, double reach, std::vector<MeshContact>& out,
+                         std::vector<int>& scratch) const {
+  const Vec3 x0 = to_initial(x);
+  const double range = r + std::max(reach, 0.0);
+  mesh->grid.candidates(x0 - Vec3::Constant(range), x0 + Vec3::Constant(range), scratch);
+  const std::size_t first = out.size();
+  sphere_mesh_contacts(mesh->mesh, scratch, x0, r, reach, out);
+  for (std::size_t c = first; c < out.size(); ++c) {
+    out[c].point = to_current(out[c].point);
+    out[c].normal = orientation * out[c].normal;
+  }
 }
 
 const char* Wall::shape_name() const {
@@ -145,6 +177,8 @@ const char* Wall::shape_name() const {
       return "disc";
     case WallShape::Cylinder:
       return "cylinder";
+    case WallShape::Mesh:
+      return "mesh";
   }
   return "?";
 }

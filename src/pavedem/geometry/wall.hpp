@@ -1,16 +1,20 @@
-// Rigid walls: an infinite plane (one-sided half-space), a finite disc (two-sided thin plate with a rim), and the
-// inner (or outer) surface of a finite cylinder. A wall's pose at time t comes from its motion (geometry/motion.hpp).
+// Rigid walls: an infinite plane (one-sided half-space), a finite disc (two-sided thin plate with a rim), the
+// inner (or outer) surface of a finite cylinder, and a triangle mesh (two-sided; geometry/mesh.hpp). A wall's pose at
+// time t comes from its motion (geometry/motion.hpp): a material point X0 of the wall at t = 0 is then at
+// point + orientation (X0 - point0).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "pavedem/core/types.hpp"
+#include "pavedem/geometry/mesh.hpp"
 #include "pavedem/geometry/motion.hpp"
 
 namespace pavedem {
 
-enum class WallShape { Plane, Disc, Cylinder };
+enum class WallShape { Plane, Disc, Cylinder, Mesh };
 
 struct Wall {
   std::string name;
@@ -23,6 +27,8 @@ struct Wall {
   double height = 0.0;         ///< cylinder length along the axis, m
   bool outer = false;          ///< cylinder: particles outside (true) or inside (false, a mould)
   double area = 0.0;           ///< loaded area for a pressure servo, m^2 (disc: pi r^2 unless given)
+  /// Mesh: the triangles at t = 0, shared by the copies of the wall (a world's copy keeps the same shape).
+  std::shared_ptr<const MeshWallShape> mesh;
   WallMotion motion;
 
   // Current pose (world frame), set by update_pose().
@@ -44,9 +50,17 @@ struct Wall {
   /// Distance from a sphere (centre x, radius r) to this wall. Returns false when the gap exceeds `reach`;
   /// otherwise `overlap` (> 0 interpenetration) and the unit `normal` from the sphere centre towards the wall.
   bool probe(const Vec3& x, double r, double reach, double& overlap, Vec3& normal) const;
+  /// Mesh: the contacts of a sphere with the mesh in its current pose, one per convex patch (sphere_mesh_contacts()),
+  /// world frame; `scratch` holds the candidate triangles. Appends to `out`.
+  void mesh_contacts(const Vec3& x, double r, double reach, std::vector<MeshContact>& out,
+                     std::vector<int>& scratch) const;
+  /// Where the world point x was at t = 0 in the wall's frame: point0 + orientation^-1 (x - point).
+  Vec3 to_initial(const Vec3& x) const { return point0 + orientation.conjugate() * (x - point); }
+  /// Where the wall's material point X0 (at t = 0) is now.
+  Vec3 to_current(const Vec3& x0) const { return point + orientation * (x0 - point0); }
   /// Velocity of the wall's material point at world position p.
   Vec3 velocity_at(const Vec3& p) const { return velocity + omega.cross(p - point); }
-  /// Human-readable shape name ("plane", "disc", "cylinder").
+  /// Human-readable shape name ("plane", "disc", "cylinder", "mesh").
   const char* shape_name() const;
 };
 

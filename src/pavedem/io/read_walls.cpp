@@ -1,7 +1,9 @@
 // [[wall]] and [[wall.motion]] (docs/config.md, "Walls").
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <limits>
+#include <memory>
 
 #include "pavedem/io/readers.hpp"
 #include "pavedem/scenario/reading.hpp"
@@ -86,15 +88,54 @@ void read_motion(Section& m, Wall& wall) {
 
 }  // namespace
 
-void read_wall(Section& s, std::size_t index, World& world) {
+/// kind = "mesh": the STL file placed by scale, rotation and offset; `point` (the pose's reference, about which
+/// loads are taken and rotations pivot by default) defaults to the centre of its bounding box.
+void read_mesh(Section& s, Wall& w, const std::filesystem::path& base) {
+  w.shape = WallShape::Mesh;
+  const double scale = s.number("scale", 1.0, Range::positive());
+  const Vec3 rotation = s.vec3("rotation").value_or(Vec3::Zero());
+  const Vec3 offset = s.vec3("offset").value_or(Vec3::Zero());
+  w.area = s.number("area", 0.0, Range::positive());
+  auto path = s.string("path");
+  if (!path) {
+    if (!s.has("path")) s.error("path", "missing; expected the STL file of the mesh (relative to the scene)");
+    return;
+  }
+  const std::filesystem::path file =
+      std::filesystem::path(*path).is_absolute() ? std::filesystem::path(*path) : base / *path;
+  TriangleMesh mesh;
+  try {
+    mesh = read_stl(file.string());
+    if (mesh.triangles.empty()) throw InputError(file.string() + ": the mesh has no triangles");
+    const std::string problem = mesh.orientation_problem();
+    if (!problem.empty()) throw InputError(file.string() + ": " + problem);
+  } catch (const InputError& e) {
+    s.error("path", e.what());
+    return;
+  }
+  mesh.transform(scale, rotation, offset);
+  auto shape = std::make_shared<const MeshWallShape>(std::move(mesh), file.string());
+  const auto given = s.vec3("point");
+  w.point0 = given.value_or(0.5 * (shape->lo + shape->hi));
+  w.mesh = std::move(shape);
+}
+
+void read_wall(Section& s, std::size_t index, World& world, const std::filesystem::path& base) {
   Wall w;
   w.name = s.string("name").value_or(std::to_string(index));
-  auto kind = s.choice("kind", {"plane", "disc", "cylinder"});
-  if (!kind && !s.has("kind")) s.error("kind", "missing; expected \"plane\", \"disc\" or \"cylinder\"");
+  auto kind = s.choice("kind", {"plane", "disc", "cylinder", "mesh"});
+  if (!kind && !s.has("kind")) s.error("kind", "missing; expected \"plane\", \"disc\", \"cylinder\" or \"mesh\"");
   w.material = material_ref(s, "material", world);
-  w.point0 = s.vec3("point").value_or(Vec3::Zero());
-  if (!s.has("point")) s.error("point", "missing; expected [x, y, z] in m");
-  if (kind && *kind == "cylinder") {
+  const bool mesh = kind && *kind == "mesh";
+  if (mesh) {
+    read_mesh(s, w, base);
+  } else {
+    w.point0 = s.vec3("point").value_or(Vec3::Zero());
+    if (!s.has("point")) s.error("point", "missing; expected [x, y, z] in m");
+  }
+  if (mesh) {
+    // Placed by its file, scale, rotation and offset (read_mesh).
+  } else if (kind && *kind == "cylinder") {
     w.shape = WallShape::Cylinder;
     w.axis0 = unit_vector(s, "axis", Vec3::UnitZ());
     w.radius = s.required_number("radius", Range::positive());

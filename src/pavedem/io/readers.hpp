@@ -28,7 +28,7 @@ void read_materials(config::Section& top, World& world, std::vector<std::pair<in
 /// [[interaction]]: a contact law per pair of materials.
 void read_interactions(config::Section& top, World& world);
 /// [[wall]] number `index` with its [[wall.motion]] components.
-void read_wall(config::Section& s, std::size_t index, World& world);
+void read_wall(config::Section& s, std::size_t index, World& world, const std::filesystem::path& base);
 /// Why a sphere of radius r (m) and this density cannot be simulated, or "" when it can.
 std::string sphere_problem(double r, double density);
 /// [[sphere]]: one sphere.

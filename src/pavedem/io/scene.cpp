@@ -161,7 +161,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   // [[wall]]
   {
     auto walls = top.subs("wall");
-    for (std::size_t k = 0; k < walls.size(); ++k) detail::read_wall(walls[k], k, world);
+    for (std::size_t k = 0; k < walls.size(); ++k) detail::read_wall(walls[k], k, world, ctx.base);
   }
   // The scenario's own tables: the specimen and the machine. Built only from a clean file.
   if (entry) {

@@ -142,7 +142,10 @@ void write_walls_vtp(const std::string& path, const World& world, double plane_s
       conn.insert(conn.end(), {base + p, base + q, base + r});
       offs.push_back(static_cast<std::int64_t>(conn.size()));
     };
-    if (wall.shape == WallShape::Plane) {
+    if (wall.shape == WallShape::Mesh) {
+      for (const Vec3& v : wall.mesh->mesh.vertices) pts.push_back(wall.to_current(v));
+      for (const auto& t : wall.mesh->mesh.triangles) tri(t[0], t[1], t[2]);
+    } else if (wall.shape == WallShape::Plane) {
       const double h = 0.5 * plane_size;
       for (int c = 0; c < 4; ++c) pts.push_back(wall.point + ((c & 1) ? h : -h) * u + ((c & 2) ? h : -h) * v);
       tri(0, 1, 3);
@@ -212,7 +215,7 @@ std::vector<ContactRecord> loaded_contacts(const World& world) {
     const std::uint32_t i = pw.i[k];
     const Wall& w = world.walls[pw.j[k]];
     ContactRecord c;
-    if (!w.probe(P.x[i], P.radius[i], 1e300, c.overlap, c.normal)) continue;
+    if (!w.probe(P.x[i], P.radius[i], P.radius[i], c.overlap, c.normal)) continue;  // a loaded contact is nearer
     c.point = P.x[i] + (P.radius[i] - 0.5 * c.overlap) * c.normal;
     c.fn = pw.normal_force[k];
     c.ft = (pw.force[k] + c.fn * c.normal).norm();

@@ -15,6 +15,10 @@ namespace pavedem {
 
 // Below this many particles a parallel region costs more than it saves.
 constexpr std::size_t kParallelMin = 256;
+// A (particle, mesh wall) pair keeps up to this many contacts (a sphere in a corner of three faces, and one more);
+// a contact found matches a slot whose normal's cosine with its own exceeds kMeshSlotMatch (about 37 deg).
+constexpr int kMeshSlots = 4;
+constexpr double kMeshSlotMatch = 0.8;
 
 int World::material_index(const std::string& name) const {
   for (std::size_t k = 0; k < materials.size(); ++k)
@@ -123,9 +127,9 @@ void World::prepare_laws() {
 void World::initialize(double dt) {
   dt_ = dt;
   prepare_laws();
-  const int stride = interactions.max_history();
-  pp_.stride = stride;
-  pw_.stride = stride;
+  pp_.stride = interactions.max_history();
+  pw_.stride = wall_history_stride();
+  mesh_walls_ = std::any_of(walls.begin(), walls.end(), [](const Wall& w) { return w.shape == WallShape::Mesh; });
   {
     double rs = 0.0;
     for (double r : particles.radius) rs += r;
@@ -141,6 +145,7 @@ void World::initialize(double dt) {
     lo = lo.cwiseMin(w.point0), hi = hi.cwiseMax(w.point0);
     if (w.shape == WallShape::Cylinder)
       lo = lo.cwiseMin(w.point0 + w.height * w.axis0), hi = hi.cwiseMax(w.point0 + w.height * w.axis0);
+    if (w.shape == WallShape::Mesh) lo = lo.cwiseMin(w.mesh->lo), hi = hi.cwiseMax(w.mesh->hi);
   }
   const double span = std::max(1.0, (hi - lo).maxCoeff());
   domain_lo_ = lo - Vec3::Constant(span);
@@ -486,7 +491,122 @@ void World::pair_range(const PairBatch& batch, std::size_t a, std::size_t end) c
   }
 }
 
+int World::wall_history_stride() const {
+  const bool mesh = std::any_of(walls.begin(), walls.end(), [](const Wall& w) { return w.shape == WallShape::Mesh; });
+  const int h = interactions.max_history();
+  return mesh ? kMeshSlots * (h + 3) : h;
+}
+
 void World::wall_range(std::size_t k0, std::size_t k1) {
+  if (!mesh_walls_) {
+    analytic_wall_range(k0, k1);
+    return;
+  }
+  for (std::size_t k = k0; k < k1;) {
+    const bool mesh = walls[pw_.j[k]].shape == WallShape::Mesh;
+    std::size_t e = k + 1;
+    while (e < k1 && (walls[pw_.j[e]].shape == WallShape::Mesh) == mesh) ++e;
+    if (mesh)
+      mesh_wall_range(k, e);
+    else
+      analytic_wall_range(k, e);
+    k = e;
+  }
+}
+
+void World::mesh_wall_range(std::size_t k0, std::size_t k1) {
+  // A slot: the contact's normal at its last evaluation (zero: free) and the law's history. A contact found this
+  // step takes the slot whose normal is nearest its own (cosine above kMeshSlotMatch), best pairs first, so that
+  // tangential history follows a contact across triangles, edges and vertices; the others take free slots, and
+  // slots that found no contact are cleared.
+  thread_local std::vector<MeshContact> found;
+  thread_local std::vector<int> scratch;
+  const Particles& P = particles;
+  const auto& laws = interactions.laws();
+  const int h = interactions.max_history(), slot = h + 3;
+  for (std::size_t k = k0; k < k1; ++k) {
+    const std::uint32_t i = pw_.i[k];
+    const Wall& w = walls[pw_.j[k]];
+    const ContactLaw& law = *laws[pw_.law[k]];
+    double* hist = pw_.history.data() + k * static_cast<std::size_t>(pw_.stride);
+    found.clear();
+    w.mesh_contacts(P.x[i], P.radius[i], law.reach(), found, scratch);
+    if (found.size() > static_cast<std::size_t>(kMeshSlots)) {  // the deepest ones
+      std::partial_sort(found.begin(), found.begin() + kMeshSlots, found.end(),
+                        [](const MeshContact& a, const MeshContact& b) { return a.overlap > b.overlap; });
+      found.resize(kMeshSlots);
+    }
+    const int nc = static_cast<int>(found.size());
+    int slot_of[kMeshSlots], contact_of[kMeshSlots];
+    std::fill_n(slot_of, kMeshSlots, -1);
+    std::fill_n(contact_of, kMeshSlots, -1);
+    for (;;) {  // greedy: the best-aligned (contact, slot) pair first
+      double best = kMeshSlotMatch;
+      int bc = -1, bs = -1;
+      for (int c = 0; c < nc; ++c)
+        if (slot_of[c] < 0)
+          for (int s = 0; s < kMeshSlots; ++s) {
+            const double* ns = hist + s * slot;
+            if (contact_of[s] >= 0 || (ns[0] == 0.0 && ns[1] == 0.0 && ns[2] == 0.0)) continue;
+            const double d = found[c].normal.dot(Vec3(ns[0], ns[1], ns[2]));
+            if (d > best) best = d, bc = c, bs = s;
+          }
+      if (bc < 0) break;
+      slot_of[bc] = bs;
+      contact_of[bs] = bc;
+    }
+    for (int s = 0; s < kMeshSlots; ++s)
+      if (contact_of[s] < 0) std::fill_n(hist + s * slot, slot, 0.0);
+    for (int c = 0; c < nc; ++c)
+      if (slot_of[c] < 0)
+        for (int s = 0; s < kMeshSlots; ++s)
+          if (contact_of[s] < 0) {
+            slot_of[c] = s;
+            contact_of[s] = c;
+            break;
+          }
+    Vec3 force = Vec3::Zero(), ti = Vec3::Zero(), tj = Vec3::Zero();
+    double fn = 0.0, stiffness = 0.0, damping = 0.0, energy = 0.0;
+    bool active = false;
+    const double ri = P.radius[i];
+    for (int c = 0; c < nc; ++c) {
+      const MeshContact& mc = found[c];
+      double* sh = hist + slot_of[c] * slot;
+      sh[0] = mc.normal.x(), sh[1] = mc.normal.y(), sh[2] = mc.normal.z();
+      ContactKinematics kin;
+      kin.overlap = mc.overlap;
+      kin.normal = mc.normal;
+      const double li = ri - 0.5 * kin.overlap;
+      const Vec3 cp = P.x[i] + li * kin.normal;
+      kin.rel_velocity = P.v[i] + P.omega[i].cross(li * kin.normal) - w.velocity_at(cp);
+      kin.rel_omega = P.omega[i] - w.omega;
+      kin.radius_eff = ri;
+      kin.mass_eff = P.mass[i];
+      kin.dt = dt_;
+      ContactResult res;
+      law.compute(kin, sh + 3, res);
+      if (!res.active) continue;
+      active = true;
+      force += res.force;
+      ti += li * kin.normal.cross(res.force) + res.torque;
+      tj += (cp - w.point).cross(-res.force) - res.torque;
+      fn += res.normal_force;
+      stiffness += res.stiffness;
+      damping += res.damping;
+      energy += res.energy;
+    }
+    pw_.force[k] = force;
+    pw_.torque_i[k] = ti;
+    pw_.torque_j[k] = tj;
+    pw_.normal_force[k] = fn;
+    pw_.stiffness[k] = stiffness;
+    pw_.damping[k] = damping;
+    pw_.energy[k] = energy;
+    pw_.active[k] = active ? 1 : nc > 0 ? 2 : 0;
+  }
+}
+
+void World::analytic_wall_range(std::size_t k0, std::size_t k1) {
   // Each run of contacts with one law goes through that law's wall loop (its force inlined, contact/wall_kernel.hpp).
   const Particles& P = particles;
   const auto& laws = interactions.laws();

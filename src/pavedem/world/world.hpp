@@ -148,6 +148,14 @@ class World {
   /// The wall contacts [k0, k1): the whole range to one wall family's kernel when all its laws share that family,
   /// else each run of one law to that law's wall_batch().
   void wall_range(std::size_t k0, std::size_t k1);
+  /// Wall contacts [k0, k1) with analytic walls (plane, disc, cylinder): each law's wall loop or family kernel.
+  void analytic_wall_range(std::size_t k0, std::size_t k1);
+  /// Wall contacts [k0, k1) with mesh walls: each (particle, mesh) pair's contacts, one per convex patch, each in a
+  /// slot of the pair's history matched by its normal, summed into the pair's results.
+  void mesh_wall_range(std::size_t k0, std::size_t k1);
+  /// Doubles of history per wall contact: the laws' largest history, or with a mesh wall kMeshSlots slots of it and
+  /// the slot's normal.
+  int wall_history_stride() const;
   /// Particle p's force and torque from its contacts, gravity and damping; with `kick` also its second half kick.
   void sum_particle(std::size_t p, bool kick);
   /// sum_particle from adjacency entry s on, with f and t the sums of the entries before it.
@@ -179,6 +187,7 @@ class World {
   // wall range whose laws all share one family goes to that family's kernel whole (wall_range()).
   std::vector<const WallFamily*> law_wall_family_;
   std::vector<double> wall_rows_;
+  bool mesh_walls_ = false;  // whether any wall is a mesh (initialize())
   NeighborSearch search_;
   std::vector<PairKey> keys_;
   ContactSet pp_{false}, pw_;  // particle pairs feed no servo: no stiffness or damping kept

@@ -1,6 +1,8 @@
 // Saving and restoring a World's dynamic state (checkpoints).
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "pavedem/world/world.hpp"
 
 namespace pavedem {
@@ -172,7 +174,9 @@ void World::restore_state(BinaryReader& in) {
     throw InputError("the checkpoint's wall references are inconsistent");
   prepare_laws();  // as initialize() does: derived films and reaches are not in the image
   const int nlaws = static_cast<int>(interactions.laws().size());
-  pp_.stride = pw_.stride = interactions.max_history();
+  pp_.stride = interactions.max_history();
+  pw_.stride = wall_history_stride();
+  mesh_walls_ = std::any_of(walls.begin(), walls.end(), [](const Wall& w) { return w.shape == WallShape::Mesh; });
   restore_contacts(in, pp_, m, m, nlaws);
   restore_contacts(in, pw_, m, walls.size(), nlaws);
   pp_.radius_eff.resize(pp_.size());
