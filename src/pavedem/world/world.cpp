@@ -263,7 +263,22 @@ void World::adapt_skin() {
   skin_ = std::clamp(skin_, 0.01 * mean_diameter_, 0.5 * mean_diameter_);
 }
 
+std::size_t World::insert_sphere(const Vec3& pos, double r, int mat, const Vec3& vel, const Vec3& w) {
+  if (!settings.growing) throw std::logic_error("World::insert_sphere needs settings.growing");
+  const std::size_t p = add_sphere(pos, r, mat, vel, w);
+  particles.force[p] = true_mass(p) * settings.gravity;  // its first half kick: the weight alone
+  index_of_id_.push_back(static_cast<std::uint32_t>(p));
+  x_ref_.push_back(pos);
+  // The running mean diameter bounds the automatic skin; a world that began empty has it from its particles now.
+  const double n = static_cast<double>(particles.size());
+  mean_diameter_ = n > 1.0 ? mean_diameter_ + (2.0 * r - mean_diameter_) / n : 2.0 * r;
+  split_.clear();
+  lists_stale_ = true;
+  return p;
+}
+
 void World::rebuild_lists() {
+  lists_stale_ = false;
   if (settings.skin <= 0.0 && rebuilds_ > 0) adapt_skin();
   last_rebuild_step_ = steps_;
   if (settings.sort_every > 0 && particles.size() >= settings.sort_min_particles &&
@@ -1017,7 +1032,7 @@ void World::step() {
   time_ += dt_;
   ++steps_;
   for (Wall& w : walls) w.update_pose(time_);
-  if (needs_rebuild(d2max)) rebuild_lists();
+  if (lists_stale_ || needs_rebuild(d2max)) rebuild_lists();
   compute_forces(true);
   update_servos();
 }

@@ -48,6 +48,9 @@ struct WorldSettings {
   /// (a gyration at a set frequency) takes sqrt(density_scaling) times fewer steps. Faithful only while inertia does
   /// not matter (a small inertial number, GyratoryCompactor::inertial_number). Set before particles are added.
   double density_scaling = 1.0;
+  /// Whether particles are added during the run (a particle factory, World::insert_sphere): a checkpoint may then
+  /// hold more particles than the scene builds.
+  bool growing = false;
 };
 
 struct Energy {
@@ -76,6 +79,11 @@ class World {
                          const Vec3& w = Vec3::Zero()) {
     return particles.add_sphere(pos, r, inertial_density(mat), mat, vel, w);
   }
+  /// Adds a sphere between two steps of a run (a particle factory), at rest or moving; returns its index. It carries
+  /// its weight from the next step's first half kick on and joins the neighbour lists at the next step, which
+  /// rebuilds them. It must not overlap anything (the caller checks). Needs settings.growing.
+  std::size_t insert_sphere(const Vec3& pos, double r, int mat, const Vec3& vel = Vec3::Zero(),
+                            const Vec3& w = Vec3::Zero());
   /// Particle p's mass as weighed (kg): its inertial mass particles.mass[p] without the density scaling.
   double true_mass(std::size_t p) const { return particles.mass[p] / settings.density_scaling; }
   /// The pairs of materials that can meet (particle-particle and particle-wall) but have no interaction, as text;
@@ -187,7 +195,8 @@ class World {
   // wall range whose laws all share one family goes to that family's kernel whole (wall_range()).
   std::vector<const WallFamily*> law_wall_family_;
   std::vector<double> wall_rows_;
-  bool mesh_walls_ = false;  // whether any wall is a mesh (initialize())
+  bool mesh_walls_ = false;   // whether any wall is a mesh (initialize())
+  bool lists_stale_ = false;  // particles were inserted since the last rebuild: the next step rebuilds
   NeighborSearch search_;
   std::vector<PairKey> keys_;
   ContactSet pp_{false}, pw_;  // particle pairs feed no servo: no stiffness or damping kept

@@ -138,10 +138,11 @@ void World::restore_state(BinaryReader& in) {
   in.get_vector(x_ref_);
   in.get_vector(index_of_id_);
   const std::size_t m = P.x.size();
-  if (m != n || P.v.size() != m || P.omega.size() != m || P.force.size() != m || P.torque.size() != m ||
-      P.q.size() != m || P.radius.size() != m || P.mass.size() != m || P.inertia.size() != m ||
+  if ((settings.growing ? m < n : m != n) || P.v.size() != m || P.omega.size() != m || P.force.size() != m ||
+      P.torque.size() != m || P.q.size() != m || P.radius.size() != m || P.mass.size() != m || P.inertia.size() != m ||
       P.material.size() != m || P.id.size() != m || x_ref_.size() != m || index_of_id_.size() != m)
-    throw InputError(fmt::format("the checkpoint holds {} particles, the scene {}", m, n));
+    throw InputError(
+        fmt::format("the checkpoint holds {} particles, the scene {}{}", m, settings.growing ? "at least " : "", n));
   for (std::size_t p = 0; p < m; ++p)
     if (P.material[p] < 0 || P.material[p] >= static_cast<std::int32_t>(materials.size()) || P.id[p] < 0 ||
         P.id[p] >= static_cast<std::int64_t>(m) || index_of_id_[P.id[p]] != p)
