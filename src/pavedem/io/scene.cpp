@@ -59,18 +59,26 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   Section top(&root, "", diag, 1);
   World& world = scene.world;
   SceneContext ctx{world, fs::path(path).parent_path(), 1};
-  // The scenario the scene selects by its table, if any (one at most).
+  // The scenario the scene selects, if any (one at most): by its own table ([paver] reads [mix] too), else the first
+  // in the registry that reads another table the scene has ([mix] alone is a gyratory specimen's, which then asks
+  // for its [gyratory]).
   const ScenarioEntry* entry = nullptr;
   for (const ScenarioEntry& e : scenarios())
+    if (top.has(e.name)) {
+      if (entry)
+        diag.error(top.line_of(e.name), e.name,
+                   fmt::format("a scene runs one scenario: [{}] and [{}] cannot go together", entry->name, e.name));
+      else
+        entry = &e;
+    }
+  for (const ScenarioEntry& e : scenarios()) {
+    if (entry) break;
     for (const std::string& t : e.tables)
       if (top.has(t)) {
-        if (entry && entry != &e)
-          diag.error(top.line_of(t), t,
-                     fmt::format("a scene runs one scenario: [{}] and [{}] cannot go together", entry->name, e.name));
-        else
-          entry = &e;
+        entry = &e;
         break;
       }
+  }
   const bool scenario_table = entry && top.has(entry->name);
   // For the whole-scene checks below, which run after the sections are read.
   int dt_line = 0, ids_line = 0, duration_line = 0;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "pavedem/config/section.hpp"
+#include "pavedem/mix/mix.hpp"
 #include "pavedem/world/world.hpp"
 
 namespace pavedem {
@@ -22,6 +23,10 @@ struct SceneContext {
 int material_ref(config::Section& s, const std::string& key, const World& world, bool required = true);
 /// The unit vector that `key` gives, or `fallback` when it is absent (the zero vector is reported).
 Vec3 unit_vector(config::Section& s, const std::string& key, const Vec3& fallback);
+/// The gradation and the mix's gravities of a [mix] table: fines_cutoff_mm, sieves_mm with passing_percent or
+/// bins, binder_percent, aggregate_gravity, binder_gravity, gmm (docs/config.md, "[mix]"). Problems are reported
+/// at their keys.
+void read_gradation(config::Section& m, MixDesign& mix);
 /// A path given relative to the scene's folder, made absolute from it.
 std::filesystem::path scene_path(const SceneContext& ctx, const std::string& path);
 

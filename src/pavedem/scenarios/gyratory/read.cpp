@@ -105,52 +105,7 @@ bool read_tables(Section& top, World& world, GyratoryCompactor& g) {
   // The mix.
   g.aggregate_material = material_ref(m, "material", world);
   g.fines_material = m.has("fines_material") ? material_ref(m, "fines_material", world) : g.aggregate_material;
-  mix.cutoff = m.number("fines_cutoff_mm", 2.36, Range::positive()) * 1e-3;
-  const bool sieves = m.has("sieves_mm") || m.has("passing_percent"), bins = m.has("bins");
-  if (sieves && bins) {
-    m.error("bins", "give the gradation as sieves_mm and passing_percent, or as bins, not both");
-    for (const char* k : {"sieves_mm", "passing_percent", "bins"}) m.touch(k);
-  }
-  if (!sieves && !bins)
-    m.error("sieves_mm",
-            "missing; give the gradation as sieves_mm = [...] with passing_percent = [...], or as "
-            "bins = [{ min_mm = ..., max_mm = ..., percent = ... }, ...]");
-  if (sieves && !bins) {
-    auto sz = m.numbers("sieves_mm", Range::positive());
-    auto pass = m.numbers("passing_percent", Range::closed(0.0, 100.0));
-    if (!m.has("sieves_mm")) m.error("sieves_mm", "missing; the sieve sizes in mm, largest first");
-    if (!m.has("passing_percent")) m.error("passing_percent", "missing; the percent passing each sieve");
-    if (sz && pass) {
-      for (double& x : *sz) x *= 1e-3;
-      try {
-        mix.classes = classes_from_sieves(*sz, *pass, mix.cutoff);
-      } catch (const InputError& e) {
-        m.error("passing_percent", e.what());
-      }
-    }
-  } else if (bins) {
-    std::vector<double> lo, hi, pc;
-    for (Section& b : m.subs("bins")) {
-      lo.push_back(b.required_number("min_mm", Range::non_negative()) * 1e-3);
-      hi.push_back(b.required_number("max_mm", Range::positive()) * 1e-3);
-      pc.push_back(b.required_number("percent", Range::closed(0.0, 100.0)));
-      b.finish();
-    }
-    if (std::all_of(lo.begin(), lo.end(), [](double x) { return std::isfinite(x); }) &&
-        std::all_of(hi.begin(), hi.end(), [](double x) { return std::isfinite(x); }) &&
-        std::all_of(pc.begin(), pc.end(), [](double x) { return std::isfinite(x); })) {
-      try {
-        mix.classes = classes_from_bins(lo, hi, pc, mix.cutoff);
-      } catch (const InputError& e) {
-        m.error("bins", e.what());
-      }
-    }
-  }
-  mix.binder_fraction = m.required_number("binder_percent", Range{0.0, 100.0, false, true}) / 100.0;
-  mix.gsb = m.number("aggregate_gravity", 2.65, Range::positive());
-  mix.gb = m.number("binder_gravity", 1.03, Range::positive());
-  mix.gmm = std::isfinite(mix.binder_fraction) ? mix.gmm_without_absorption() : 2.5;
-  mix.gmm = m.number("gmm", mix.gmm, Range::positive());
+  read_gradation(m, mix);
   auto mass = m.number("mass", Range::positive());
   auto height = m.number("height", Range::positive());
   const double design = m.number("design_gmm_percent", 96.0, Range::left_open(0.0, 100.0));
