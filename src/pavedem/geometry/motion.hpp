@@ -29,6 +29,9 @@ namespace pavedem {
 
 struct MotionComponent {
   enum class Kind { Velocity, Rotation, Vibration, Servo, Gyration, Follow } kind = Kind::Velocity;
+  /// The start of a component whose scenario has not yet started it (a time no run reaches; finite, so that the
+  /// time since the start stays a number).
+  static constexpr double kNotYet = 1e300;
   double start = 0.0;                                    ///< s
   double end = std::numeric_limits<double>::infinity();  ///< s
   // velocity

@@ -6,6 +6,7 @@
 #include "pavedem/fusion/read.hpp"
 #include "pavedem/scenarios/gyratory/analysis.hpp"
 #include "pavedem/scenarios/gyratory/compactor.hpp"
+#include "pavedem/scenarios/paver/paver.hpp"
 
 namespace pavedem {
 
@@ -20,6 +21,13 @@ std::vector<ScenarioEntry>& scenario_table() {
        &analyze_gyratory,
        {"gyrations.csv", "layers.csv", "sensors.csv", "tracked.csv", "gyrations.pvd", "gyration_walls.pvd",
         "gyration_*.vtp", "compaction_curve.png", "layer_density.png", "stabilised_vs_height.png"}},
+      {"paver",
+       {"paver", "mix"},
+       "the paver: a mat laid from a particle factory and pre-compacted by auger, tamper and screed",
+       "paver",
+       &read_paver,
+       nullptr,
+       {"paver.csv", "mat.csv", "paver_particles.vtp", "paver_walls.vtp"}},
   };
   return t;
 }

@@ -62,6 +62,10 @@ double World::critical_time_step() const {
   const int nm = static_cast<int>(materials.size());
   std::vector<double> rmin, mmin;
   smallest_per_material(particles, nm, rmin, mmin);
+  for (int a = 0; a < nm && a < static_cast<int>(settings.smallest_radius_to_come.size()); ++a) {
+    const double r = settings.smallest_radius_to_come[static_cast<std::size_t>(a)];
+    if (r > 0.0 && r < rmin[a]) rmin[a] = r, mmin[a] = inertial_density(a) * 4.0 / 3.0 * kPi * r * r * r;
+  }
   double dt = std::numeric_limits<double>::infinity();
   for (int a = 0; a < nm; ++a) {
     if (std::isinf(rmin[a])) continue;

@@ -51,6 +51,9 @@ struct WorldSettings {
   /// Whether particles are added during the run (a particle factory, World::insert_sphere): a checkpoint may then
   /// hold more particles than the scene builds.
   bool growing = false;
+  /// Per material: the smallest radius that a factory will add during the run (0 or missing: none), so that the
+  /// critical time step covers particles that are not there yet.
+  std::vector<double> smallest_radius_to_come;
 };
 
 struct Energy {

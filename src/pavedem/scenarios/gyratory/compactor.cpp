@@ -12,7 +12,7 @@
 namespace pavedem {
 
 namespace {
-constexpr double kNotYet = 1e300;                // start time of a motion component whose phase has not come
+constexpr double kNotYet = MotionComponent::kNotYet;
 constexpr std::uint32_t kStateTag = 0x47595241;  // "GYRA"
 
 MotionComponent servo(const Vec3& direction, double force, const GyratorySettings& s) {
