@@ -103,10 +103,21 @@ TEST(Paver, AShortRunLaysAMatAtThePavingRateWithItsFiles) {
   io::run_scene(s, opt);
   const auto rows = read_csv(dir / "run" / "paver.csv");
   ASSERT_GT(rows.size(), 10u);
-  const std::vector<std::string> header = {
-      "time",           "phase",          "paver_position_m",  "screed_vertical_n", "screed_traction_n",
-      "tamper_vertical_n", "tamper_traction_n", "auger_vertical_n", "auger_traction_n", "screed_height_m",
-      "screed_angle_deg", "inserted",      "moving",            "settled",           "inserted_mass_kg"};
+  const std::vector<std::string> header = {"time",
+                                           "phase",
+                                           "paver_position_m",
+                                           "screed_vertical_n",
+                                           "screed_traction_n",
+                                           "tamper_vertical_n",
+                                           "tamper_traction_n",
+                                           "auger_vertical_n",
+                                           "auger_traction_n",
+                                           "screed_height_m",
+                                           "screed_angle_deg",
+                                           "inserted",
+                                           "moving",
+                                           "settled",
+                                           "inserted_mass_kg"};
   EXPECT_EQ(rows[0], header);
   const nlohmann::json sum = nlohmann::json::parse(slurp(dir / "run" / "summary.json"));
   const nlohmann::json& p = sum["paver"];

@@ -91,8 +91,8 @@ int ParticleFactory::fill_box(World& w, double target, const Vec3& lo, const Vec
       for (int k = 0; k < 3; ++k)
         x[k] = hi[k] - lo[k] > 2.0 * r ? place.uniform(lo[k] + r, hi[k] - r) : 0.5 * (lo[k] + hi[k]);
       if (!fits(x, r)) continue;
-      const std::size_t p = live ? w.insert_sphere(x, r, s_.material, s_.velocity)
-                                 : w.add_sphere(x, r, s_.material, s_.velocity);
+      const std::size_t p =
+          live ? w.insert_sphere(x, r, s_.material, s_.velocity) : w.add_sphere(x, r, s_.material, s_.velocity);
       grid[key(x)].push_back(static_cast<std::uint32_t>(p));
       const double m = density_ * kPi / 6.0 * d * d * d;
       mass_ += m;

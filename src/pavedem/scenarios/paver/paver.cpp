@@ -74,7 +74,8 @@ void Paver::build(World& world, std::uint64_t seed) {
   // The tamper in front of it, its bottom at tamper_height.
   const double x_tamper = s.screed_length * c + s.gap;
   TriangleMesh tamper = box_mesh(s.tamper_length, W, s.tamper_depth);
-  tamper.transform(1.0, Vec3::Zero(), Vec3(x_tamper + 0.5 * s.tamper_length, 0.0, s.tamper_height + 0.5 * s.tamper_depth));
+  tamper.transform(1.0, Vec3::Zero(),
+                   Vec3(x_tamper + 0.5 * s.tamper_length, 0.0, s.tamper_height + 0.5 * s.tamper_depth));
   // The auger across the lane in front of the tamper, its axis at the tamper's bottom or higher.
   const double x_auger = x_tamper + s.tamper_length + s.auger_gap + s.auger_radius;
   const double z_auger = s.auger_height;
@@ -151,8 +152,9 @@ void Paver::build(World& world, std::uint64_t seed) {
                    Vec3(x_head, 0.5 * W, std::min(s.thickness, s.tamper_height)), false, 200);
   fill_mass_ = factory.inserted_mass() + (x_front - x_head) * W * s.head_height * s.loose_density;
   fill_lo_ = Vec3(x_head, -0.5 * W, 0.0);
-  fill_hi_ = Vec3(x_front, 0.5 * W,
-                  std::max((fill_mass_ - factory.inserted_mass()) / (0.2 * rho * (x_front - x_head) * W), s.head_height));
+  fill_hi_ =
+      Vec3(x_front, 0.5 * W,
+           std::max((fill_mass_ - factory.inserted_mass()) / (0.2 * rho * (x_front - x_head) * W), s.head_height));
   factory.fill_box(world, fill_mass_, fill_lo_, fill_hi_, false, 200);
   if (world.particles.size() == 0)
     throw InputError("[paver] no sphere of the gradation fits round the tools: widen the lane or raise head_height");
@@ -194,9 +196,10 @@ void Paver::after_step(World& world) {
         factory.fill_box(world, fill_mass_, Vec3(fill_lo_.x(), fill_lo_.y(), 0.5 * fill_hi_.z()), fill_hi_, true, 30);
       if (t >= s.fill_time && factory.inserted_mass() >= fill_mass_) start_settling(world);
       if (t >= s.fill_time + 2.0)
-        throw SimulationError(fmt::format("the paver's fill holds {:.3g} kg of the {:.3g} kg of a head {:g} m deep "
-                                          "after {:g} s: the tools leave too little room (lower head_height)",
-                                          factory.inserted_mass(), fill_mass_, s.head_height, t));
+        throw SimulationError(
+            fmt::format("the paver's fill holds {:.3g} kg of the {:.3g} kg of a head {:g} m deep "
+                        "after {:g} s: the tools leave too little room (lower head_height)",
+                        factory.inserted_mass(), fill_mass_, s.head_height, t));
       break;
     case Phase::Settling:
       if (t >= state.t_settle + s.settle_time) start_paving(world);

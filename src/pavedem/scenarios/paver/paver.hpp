@@ -35,34 +35,34 @@ namespace pavedem {
 
 struct PaverSettings {
   int tool_material = 0, base_material = 0, aggregate_material = 0;
-  double speed = 5.0 / 60.0;       ///< paving speed, m/s (the scene gives m/min)
-  double width = 0.2;              ///< between the fences, m
-  double thickness = 0.05;         ///< the screed's trailing edge above the base, m
-  double angle = kPi / 180.0;      ///< the screed's paving (attack) angle, rad: its leading edge higher
-  double length = 0.3;             ///< paved length, m: the run ends when the screed has travelled it
-  double loose_density = 0.0;      ///< of the mix ahead of the screed, kg/m^3 (0: 0.55 x the aggregate's density)
+  double speed = 5.0 / 60.0;   ///< paving speed, m/s (the scene gives m/min)
+  double width = 0.2;          ///< between the fences, m
+  double thickness = 0.05;     ///< the screed's trailing edge above the base, m
+  double angle = kPi / 180.0;  ///< the screed's paving (attack) angle, rad: its leading edge higher
+  double length = 0.3;         ///< paved length, m: the run ends when the screed has travelled it
+  double loose_density = 0.0;  ///< of the mix ahead of the screed, kg/m^3 (0: 0.55 x the aggregate's density)
   double fill_time = 0.15, settle_time = 0.1;  ///< s
   /// The fill: loose mix poured from the start block to the hopper's front, round the tools, as much as lies
   /// `head_height` deep at the loose density (0: the auger's axis height).
   double head_height = 0.0;
   double auger_height = 0.0;  ///< its axis above the base, m (0: thickness + auger_radius)
   // Tools (sizes along x and z; each spans the width). The papers' vibrations: Liu et al. 2022.
-  double screed_length = 0.12, screed_depth = 0.02;       ///< m
-  double screed_amplitude = 0.01, screed_frequency = 20;  ///< m, Hz
-  double tamper_length = 0.02, tamper_depth = 0.06;       ///< m
+  double screed_length = 0.12, screed_depth = 0.02;        ///< m
+  double screed_amplitude = 0.01, screed_frequency = 20;   ///< m, Hz
+  double tamper_length = 0.02, tamper_depth = 0.06;        ///< m
   double tamper_amplitude = 0.008, tamper_frequency = 30;  ///< m, Hz
-  double tamper_height = 0.0;      ///< its bottom above the base at rest, m (0: 1.1 x thickness)
-  double gap = 0.003;              ///< between the tamper and the screed, m
+  double tamper_height = 0.0;  ///< its bottom above the base at rest, m (0: 1.1 x thickness)
+  double gap = 0.003;          ///< between the tamper and the screed, m
   double auger_radius = 0.03, auger_shaft = 0.008, auger_pitch = 0.05;  ///< flight, shaft radius, pitch, m
   double auger_rpm = 60.0;
-  double auger_gap = 0.02;         ///< between the tamper's front and the auger's flights, m
-  double factory_length = 0.1;     ///< the factory's region along x, in front of the auger's axis, m
-  double factory_height = 0.06;    ///< and its height, m, from its bottom (`factory_bottom`, 0: 1.5 x thickness)
+  double auger_gap = 0.02;       ///< between the tamper's front and the auger's flights, m
+  double factory_length = 0.1;   ///< the factory's region along x, in front of the auger's axis, m
+  double factory_height = 0.06;  ///< and its height, m, from its bottom (`factory_bottom`, 0: 1.5 x thickness)
   double factory_bottom = 0.0;
   Vec3 factory_velocity = Vec3(0.0, 0.0, -0.5);  ///< m/s
-  double record_every = 0.005;     ///< s between rows of paver.csv
-  double sample_length = 0.05;     ///< m of each sampling box of mat.csv
-  double moving_speed = 0.01;      ///< m/s: a particle faster than this is moving, else settled
+  double record_every = 0.005;                   ///< s between rows of paver.csv
+  double sample_length = 0.05;                   ///< m of each sampling box of mat.csv
+  double moving_speed = 0.01;                    ///< m/s: a particle faster than this is moving, else settled
   double mass_rate() const { return speed * width * thickness * loose_density; }  ///< kg/s
 };
 
@@ -119,7 +119,7 @@ class Paver final : public Scenario {
   void start_settling(World& world);
   void start_paving(World& world);
   MotionHandle travel_[kTools], travel_hopper_, vibration_[2];
-  double fill_mass_ = 0.0;   ///< kg of the fill
+  double fill_mass_ = 0.0;  ///< kg of the fill
   Vec3 fill_lo_, fill_hi_;  ///< its box, m
 };
 

@@ -64,7 +64,8 @@ std::unique_ptr<Scenario> read_paver(Section& top, SceneContext& ctx) {
   s.sample_length = c.number("sample_length", 0.05, Range::positive());
   s.moving_speed = c.number("moving_speed", 0.01, Range::positive());
   if (s.auger_shaft >= s.auger_radius)
-    c.error("auger_shaft", fmt::format("{:g} m is not below the flight's radius {:g} m", s.auger_shaft, s.auger_radius));
+    c.error("auger_shaft",
+            fmt::format("{:g} m is not below the flight's radius {:g} m", s.auger_shaft, s.auger_radius));
   if (s.thickness - s.screed_amplitude <= 0.0)
     c.error("screed_amplitude", fmt::format("the screed's trailing edge, {:g} m above the base, vibrating by {:g} m, "
                                             "would strike the base: the screed must stay above it",
@@ -98,7 +99,8 @@ std::unique_ptr<Scenario> read_paver(Section& top, SceneContext& ctx) {
                                   {"factory_height", s.factory_height},
                                   {"factory_length", s.factory_length}})
     if (size < dmax)
-      c.error(key, fmt::format("{:g} m is smaller than the largest sphere of the gradation ({:g} mm)", size, dmax * 1e3));
+      c.error(key,
+              fmt::format("{:g} m is smaller than the largest sphere of the gradation ({:g} mm)", size, dmax * 1e3));
   // The region must hold what arrives while a sphere falls through it (at a loose solid fraction of 0.3).
   const double vz = std::max(-s.factory_velocity.z(), 0.0);
   const double fall = vz > 0.0 ? s.factory_height / vz : std::sqrt(2.0 * s.factory_height / 9.81);
