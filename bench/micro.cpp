@@ -22,6 +22,9 @@
 //                   them from the particles' radii and masses.
 //   StepFree/*      World::step() on spheres far apart, no walls, no gravity: no contacts and no rebuilds, so it
 //                   times the integration (half kicks, drift, rotation), the rebuild test and the empty force pass.
+//   WallContacts/*  World::step() on spheres resting apart on a floor, one wall contact each and no loaded pair: the
+//                   analytic plane (Plane) against the same floor as a triangle mesh (Mesh), two triangles a sphere.
+//                   Items are wall contacts: the ratio of the two is what a mesh contact costs against a plane's.
 //   StepBed/*       World::step() on a settled bed of d = 4 mm spheres in a box with five walls (the dense bed's
 //                   material and law, dt = 2e-6 s): the whole step. StepBed - StepFree - PairBatch is roughly the
 //                   accumulation, the wall contacts and the occasional rebuild.
@@ -41,6 +44,7 @@
 #include <utility>
 #include <vector>
 
+#include "pavedem/geometry/shapes.hpp"
 #include "pavedem/contact/hertz_hand.hpp"
 #include "pavedem/contact/hertz_mindlin.hpp"
 #include "pavedem/core/rng.hpp"
@@ -301,6 +305,51 @@ void BM_StepBed(benchmark::State& st) {
 }
 BENCHMARK(BM_StepFree)->Arg(2000)->Arg(10000)->Arg(30000)->Arg(200000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_StepBed)->Arg(2000)->Arg(10000)->Arg(30000)->Unit(benchmark::kMicrosecond);
+
+// ---- wall contacts: analytic plane against mesh ------------------------------------------------------------------
+/// n d = 4 mm spheres resting on a floor, on a square lattice of spacing 1.5 d (no two touch): every sphere has one
+/// wall contact and no loaded pair. The floor is the analytic plane or (mesh) the same plane as a mesh of 2 x cells
+/// x cells triangles over the lattice, about two triangles per sphere. Settled for 0.02 s with local damping.
+World& floor_world(std::size_t n, bool mesh) {
+  static std::map<std::pair<std::size_t, bool>, std::unique_ptr<World>> cache;
+  auto it = cache.find({n, mesh});
+  if (it != cache.end()) return *it->second;
+  auto w = std::make_unique<World>();
+  add_glass(*w);
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const double a = 1.5 * 2.0 * kR, L = side * a;
+  if (mesh) {
+    Wall f;
+    f.shape = WallShape::Mesh;
+    TriangleMesh m = rectangle_mesh(L, L, side, side);
+    m.transform(1.0, Vec3::Zero(), Vec3(0.5 * L, 0.5 * L, 0.0));
+    f.mesh = std::make_shared<const MeshWallShape>(std::move(m));
+    f.material = 0;
+    w->walls = {f};
+  } else {
+    w->walls = {plane(Vec3::Zero(), Vec3::UnitZ())};
+  }
+  for (std::size_t p = 0; p < n; ++p)
+    w->particles.add_sphere(
+        Vec3((0.37 + static_cast<double>(p % side)) * a, (0.61 + static_cast<double>(p / side)) * a, kR), kR, 2500, 0);
+  w->settings.local_damping = 0.5;
+  w->initialize(2e-6);
+  while (w->time() < 0.02) w->step();
+  w->settings.local_damping = 0.0;
+  w->initialize(2e-6);
+  return *cache.emplace(std::make_pair(n, mesh), std::move(w)).first->second;
+}
+void wall_contacts(benchmark::State& st, bool mesh) {
+  World& w = floor_world(static_cast<std::size_t>(st.range(0)), mesh);
+  for (auto _ : st) w.step();
+  st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(w.wall_contacts().size()));
+  st.counters["wall_contacts"] = static_cast<double>(w.wall_contacts().size());
+  st.counters["loaded"] = static_cast<double>(w.active_contacts());
+}
+void BM_WallContacts_Plane(benchmark::State& st) { wall_contacts(st, false); }
+void BM_WallContacts_Mesh(benchmark::State& st) { wall_contacts(st, true); }
+BENCHMARK(BM_WallContacts_Plane)->Arg(2500)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WallContacts_Mesh)->Arg(2500)->Arg(10000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -28,10 +28,12 @@ TABLES = {
     "force_pdf": "force_pdf.csv",
     "directional_force": "directional_force.csv",
     "particle_stress": "particle_stress.csv",
+    "paver": "paver.csv",
+    "mat": "mat.csv",
 }
 
 # Columns read as strings whatever they hold.
-NAME_COLUMNS = ("sensor", "wall", "network", "material", "name", "source")
+NAME_COLUMNS = ("sensor", "wall", "network", "material", "name", "source", "phase")
 
 
 def leading_comments(path):
