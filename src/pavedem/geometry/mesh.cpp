@@ -86,6 +86,17 @@ MeshWallShape::MeshWallShape(TriangleMesh m, std::string from) : mesh(std::move(
 
 // ---- topology -------------------------------------------------------------------------------------------------
 
+namespace {
+void bound_triangles(TriangleMesh& m) {
+  m.boxes.resize(m.triangles.size());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const Vec3 &a = m.vertices[m.triangles[t][0]], &b = m.vertices[m.triangles[t][1]],
+               &c = m.vertices[m.triangles[t][2]];
+    m.boxes[t] = {a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c)};
+  }
+}
+}  // namespace
+
 void TriangleMesh::build_topology() {
   const int nv = static_cast<int>(vertices.size());
   normals.clear();
@@ -114,6 +125,7 @@ void TriangleMesh::build_topology() {
       vertex_faces[tri[k]].push_back(static_cast<int>(t));
     }
   }
+  bound_triangles(*this);
 }
 
 void TriangleMesh::transform(double scale, const Vec3& rotation_deg, const Vec3& offset) {
@@ -123,6 +135,7 @@ void TriangleMesh::transform(double scale, const Vec3& rotation_deg, const Vec3&
                  Quat(Eigen::AngleAxisd(rotation_deg.x() * d, Vec3::UnitX()));
   for (Vec3& v : vertices) v = q * (scale * v) + offset;
   for (Vec3& n : normals) n = (q * n).normalized();  // a positive scale keeps every normal's direction
+  bound_triangles(*this);
 }
 
 std::string TriangleMesh::orientation_problem() const {
@@ -353,16 +366,42 @@ void sphere_mesh_contacts(const TriangleMesh& mesh, const std::vector<int>& cand
   // as near (within rounding) on a feature of more dimensions: a centre just inside a face's edge is nearest that
   // face, though the next triangle's edge is as near to within the square of the offset.
   auto rank = [](MeshFeature f) { return f == MeshFeature::Face ? 2 : f == MeshFeature::Edge ? 1 : 0; };
+  // Each candidate's closest point, once (a triangle whose box or plane is out of reach: none, its distance
+  // infinite); the
+  // triangles round an edge or vertex are looked up among them (candidates ascending), else computed.
+  thread_local std::vector<ClosestPoint> near;
+  near.resize(candidates.size());
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const int t = candidates[k];
+    const Vec3& a = mesh.vertices[mesh.triangles[t][0]];
+    const auto& box = mesh.boxes[t];
+    if ((x.array() + limit < box[0].array()).any() || (x.array() - limit > box[1].array()).any() ||
+        std::abs(mesh.normals[t].dot(x - a)) > limit) {
+      near[k].distance = std::numeric_limits<double>::infinity();
+      continue;
+    }
+    near[k] = closest_point(mesh, t, x);
+  }
+  const bool sorted = std::is_sorted(candidates.begin(), candidates.end());
+  auto closest_of = [&](int f) {
+    if (sorted) {
+      const auto it = std::lower_bound(candidates.begin(), candidates.end(), f);
+      if (it != candidates.end() && *it == f && std::isfinite(near[it - candidates.begin()].distance))
+        return near[it - candidates.begin()];
+    }
+    return closest_point(mesh, f, x);
+  };
   auto dominated = [&](const std::vector<int>& faces, double distance, MeshFeature feature) {
     return std::any_of(faces.begin(), faces.end(), [&](int f) {
-      const ClosestPoint o = closest_point(mesh, f, x);
+      const ClosestPoint o = closest_of(f);
       return o.distance < distance - tol || (rank(o.feature) > rank(feature) && o.distance <= distance + tol);
     });
   };
   const std::size_t first = out.size();
-  for (int t : candidates) {
-    const ClosestPoint c = closest_point(mesh, t, x);
-    if (c.distance > limit) continue;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    const int t = candidates[k];
+    const ClosestPoint& c = near[k];
+    if (!(c.distance <= limit)) continue;
     if (c.feature == MeshFeature::Edge && dominated(mesh.edges[c.index].faces, c.distance, c.feature)) continue;
     if (c.feature == MeshFeature::Vertex && dominated(mesh.vertex_faces[c.index], c.distance, c.feature)) continue;
     // An edge or vertex is reported once, by the first of its triangles; and a point that two triangles both

@@ -25,6 +25,7 @@ struct TriangleMesh {
   std::vector<Edge> edges;
   std::vector<std::array<int, 3>> triangle_edges;  ///< edges of each triangle: (v0 v1), (v1 v2), (v2 v0)
   std::vector<std::vector<int>> vertex_faces;      ///< the triangles that meet at each vertex
+  std::vector<std::array<Vec3, 2>> boxes;          ///< each triangle's bounding box (lowest, highest corner), m
 
   /// Builds normals, edges and adjacency from `vertices` and `triangles`. Throws InputError (the caller names the
   /// file) for a triangle with a vertex index out of range or without area.

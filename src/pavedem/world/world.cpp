@@ -574,8 +574,10 @@ void World::mesh_wall_range(std::size_t k0, std::size_t k1) {
       slot_of[bc] = bs;
       contact_of[bs] = bc;
     }
-    for (int s = 0; s < kMeshSlots; ++s)
-      if (contact_of[s] < 0) std::fill_n(hist + s * slot, slot, 0.0);
+    for (int s = 0; s < kMeshSlots; ++s) {  // a slot in use has a normal; a free one is all zeros already
+      double* ns = hist + s * slot;
+      if (contact_of[s] < 0 && (ns[0] != 0.0 || ns[1] != 0.0 || ns[2] != 0.0)) std::fill_n(ns, slot, 0.0);
+    }
     for (int c = 0; c < nc; ++c)
       if (slot_of[c] < 0)
         for (int s = 0; s < kMeshSlots; ++s)
