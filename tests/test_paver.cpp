@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -117,7 +118,8 @@ TEST(Paver, AShortRunLaysAMatAtThePavingRateWithItsFiles) {
                                            "inserted",
                                            "moving",
                                            "settled",
-                                           "inserted_mass_kg"};
+                                           "inserted_mass_kg",
+                                           "tracked_combined_rad_s"};
   EXPECT_EQ(rows[0], header);
   const nlohmann::json sum = nlohmann::json::parse(slurp(dir / "run" / "summary.json"));
   const nlohmann::json& p = sum["paver"];
@@ -148,6 +150,23 @@ TEST(Paver, AShortRunLaysAMatAtThePavingRateWithItsFiles) {
   EXPECT_GT(std::stod(mat[1][4]), 0.2);
   EXPECT_LT(std::stod(mat[1][4]), 0.74);
   EXPECT_GT(std::stoul(mat[1][6]), 5u);
+  // tracked.csv: the ten tracked particles at each row while paving; combined = |omega|, rotation = its integral,
+  // never falling; paver.csv's mean combined is their mean.
+  const auto tr = read_csv(dir / "run" / "tracked.csv");
+  ASSERT_EQ(tr[0], (std::vector<std::string>{"time", "particle", "omega_x_rad_s", "omega_y_rad_s", "omega_z_rad_s",
+                                             "combined_rad_s", "rotation_rad"}));
+  ASSERT_EQ((tr.size() - 1) % 10, 0u);
+  EXPECT_GE(tr.size() - 1, 10u * static_cast<std::size_t>(paving));
+  std::map<std::string, double> last;
+  for (std::size_t r = 1; r < tr.size(); ++r) {
+    const double wx = std::stod(tr[r][2]), wy = std::stod(tr[r][3]), wz = std::stod(tr[r][4]);
+    EXPECT_NEAR(std::stod(tr[r][5]), std::sqrt(wx * wx + wy * wy + wz * wz), 1e-6 * (1.0 + std::stod(tr[r][5])));
+    const double rot = std::stod(tr[r][6]);
+    EXPECT_GE(rot, last[tr[r][1]]);
+    last[tr[r][1]] = rot;
+  }
+  EXPECT_EQ(last.size(), 10u);
+  EXPECT_EQ(p["tracked"].size(), 10u);
 }
 
 TEST(Paver, AStoppedAndResumedRunIsTheRunNeverStopped) {
@@ -171,7 +190,7 @@ TEST(Paver, AStoppedAndResumedRunIsTheRunNeverStopped) {
     r.resume_overrides = {"simulation.duration=1"};
     io::resume_run((dir / "split").string(), r);
   }
-  for (const char* f : {"paver.csv", "mat.csv", "energy.csv", "walls.csv"})
+  for (const char* f : {"paver.csv", "mat.csv", "tracked.csv", "energy.csv", "walls.csv"})
     EXPECT_EQ(slurp(dir / "whole" / f), slurp(dir / "split" / f)) << f;
 }
 

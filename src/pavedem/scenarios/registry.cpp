@@ -27,7 +27,7 @@ std::vector<ScenarioEntry>& scenario_table() {
        "paver",
        &read_paver,
        nullptr,
-       {"paver.csv", "mat.csv", "paver_particles.vtp", "paver_walls.vtp"}},
+       {"paver.csv", "mat.csv", "tracked.csv", "paver_particles.vtp", "paver_walls.vtp"}},
   };
   return t;
 }

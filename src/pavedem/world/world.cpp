@@ -134,6 +134,7 @@ void World::initialize(double dt) {
   pp_.stride = interactions.max_history();
   pw_.stride = wall_history_stride();
   mesh_walls_ = std::any_of(walls.begin(), walls.end(), [](const Wall& w) { return w.shape == WallShape::Mesh; });
+  set_wall_radii();
   {
     double rs = 0.0;
     for (double r : particles.radius) rs += r;
@@ -430,7 +431,7 @@ bool World::needs_rebuild(double d2max) const {
     // A plane carried along itself (a gyratory plate following the mould) comes no nearer to any particle.
     const Vec3 moved = walls[w].point - wall_point_ref_[w];
     const double shift = walls[w].shape == WallShape::Plane ? std::abs(moved.dot(walls[w].axis)) : moved.norm();
-    dw = std::max(dw, shift + angle * wall_extent_);
+    dw = std::max(dw, shift + angle * std::min(wall_extent_, wall_radius_[w]));
   }
   return dp + dw > skin_;
 }
@@ -508,6 +509,16 @@ void World::pair_range(const PairBatch& batch, std::size_t a, std::size_t end) c
     }
     a = e;
   }
+}
+
+void World::set_wall_radii() {
+  wall_radius_.assign(walls.size(), std::numeric_limits<double>::infinity());
+  for (std::size_t w = 0; w < walls.size(); ++w)
+    if (walls[w].shape == WallShape::Mesh) {
+      double r = 0.0;
+      for (const Vec3& v : walls[w].mesh->mesh.vertices) r = std::max(r, (v - walls[w].point0).norm());
+      wall_radius_[w] = r;
+    }
 }
 
 int World::wall_history_stride() const {

@@ -167,6 +167,8 @@ class World {
   /// Doubles of history per wall contact: the laws' largest history, or with a mesh wall kMeshSlots slots of it and
   /// the slot's normal.
   int wall_history_stride() const;
+  /// wall_radius_ from the walls (initialize(), restore_state()).
+  void set_wall_radii();
   /// Particle p's force and torque from its contacts, gravity and damping; with `kick` also its second half kick.
   void sum_particle(std::size_t p, bool kick);
   /// sum_particle from adjacency entry s on, with f and t the sums of the entries before it.
@@ -245,7 +247,9 @@ class World {
   std::vector<double> box_r_;
   std::vector<Vec3> wall_point_ref_;
   std::vector<Quat> wall_q_ref_;
-  double wall_extent_ = 0.0;                                  // farthest a contact can be from a wall's point, m
+  double wall_extent_ = 0.0;         // farthest a contact can be from a wall's point, m
+  std::vector<double> wall_radius_;  // per wall: a mesh's farthest vertex from its point (a turn moves no point of it
+                                     // further than the angle times this), or +inf for the other shapes
   Vec3 domain_lo_ = Vec3::Zero(), domain_hi_ = Vec3::Zero();  // beyond this a particle has left all walls
 };
 

@@ -178,6 +178,7 @@ void World::restore_state(BinaryReader& in) {
   pp_.stride = interactions.max_history();
   pw_.stride = wall_history_stride();
   mesh_walls_ = std::any_of(walls.begin(), walls.end(), [](const Wall& w) { return w.shape == WallShape::Mesh; });
+  set_wall_radii();
   restore_contacts(in, pp_, m, m, nlaws);
   restore_contacts(in, pw_, m, walls.size(), nlaws);
   pp_.radius_eff.resize(pp_.size());

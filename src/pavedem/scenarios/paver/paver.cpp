@@ -7,6 +7,7 @@
 #include <iterator>
 #include <memory>
 
+#include "pavedem/analysis/compaction.hpp"
 #include "pavedem/core/files.hpp"
 #include "pavedem/geometry/shapes.hpp"
 #include "pavedem/output/output.hpp"
@@ -148,6 +149,7 @@ void Paver::build(World& world, std::uint64_t seed) {
   // (Phase::Filling).
   const double rho = world.materials[static_cast<std::size_t>(s.aggregate_material)].density;
   const double x_head = x_tamper + s.tamper_length;
+  x_head_ = x_head;
   factory.fill_box(world, x_head * W * s.thickness * s.loose_density, Vec3(0.0, -0.5 * W, 0.0),
                    Vec3(x_head, 0.5 * W, std::min(s.thickness, s.tamper_height)), false, 200);
   fill_mass_ = factory.inserted_mass() + (x_front - x_head) * W * s.head_height * s.loose_density;
@@ -184,6 +186,29 @@ void Paver::start_paving(World& world) {
   for (const MotionHandle& h : travel_) h.in(world.walls).start = world.time();
   travel_hopper_.in(world.walls).start = world.time();
   for (const MotionHandle& h : vibration_) h.in(world.walls).start = world.time();
+  choose_tracked(world);
+}
+
+void Paver::choose_tracked(const World& world) {
+  // The `track` particles nearest the point in the middle of the lane, an auger's gap ahead of the tamper's front,
+  // half way up to its bottom: what the tamper and screed work next. Ties go to the lower id.
+  const PaverSettings& s = settings;
+  const Vec3 at(x_head_ + 0.5 * s.auger_gap, 0.0, 0.5 * s.tamper_height);
+  const Particles& P = world.particles;
+  std::vector<std::pair<double, std::int64_t>> d;
+  d.reserve(P.size());
+  for (std::size_t p = 0; p < P.size(); ++p) d.emplace_back((P.x[p] - at).squaredNorm(), P.id[p]);
+  const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(std::max(s.track, 0)), d.size());
+  std::partial_sort(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(n), d.end());
+  state.tracked.clear();
+  for (std::size_t k = 0; k < n; ++k) state.tracked.push_back(d[k].second);
+  state.rotation.assign(n, 0.0);
+}
+
+double Paver::tracked_combined(const World& w) const {
+  std::vector<Vec3> omega;
+  for (std::int64_t id : state.tracked) omega.push_back(w.particles.omega[w.index_of_id(id)]);
+  return omega.empty() ? 0.0 : analysis::mean_combined_angular_velocity(omega);
 }
 
 void Paver::after_step(World& world) {
@@ -205,6 +230,8 @@ void Paver::after_step(World& world) {
       if (t >= state.t_settle + s.settle_time) start_paving(world);
       break;
     case Phase::Paving: {
+      for (std::size_t k = 0; k < state.tracked.size(); ++k)  // effective rotation (Wang et al. 2021)
+        state.rotation[k] += world.particles.omega[world.index_of_id(state.tracked[k])].norm() * world.dt();
       const double travelled = s.speed * (t - state.t_pave);
       factory.fill_to(world, fill_mass_ + s.mass_rate() * (t - state.t_pave), Vec3(travelled, 0.0, 0.0), true);
       if (travelled >= s.length) state.phase = Phase::Done;
@@ -299,17 +326,21 @@ namespace {
 class PaverRecorder final : public Recorder {
  public:
   PaverRecorder(Paver& p, const std::string& dir, BinaryReader* resume) : p_(p), dir_(dir) {
-    std::uint64_t size = 0;
+    std::uint64_t size = 0, tracked_size = 0;
     if (resume) {
       if (resume->get<std::uint32_t>() != kFilesTag) throw InputError("the checkpoint holds no paver files' state");
       resume->get(size);
+      resume->get(tracked_size);
       resume->get(next_);
     }
     const std::string header =
         "time,phase,paver_position_m,screed_vertical_n,screed_traction_n,tamper_vertical_n,tamper_traction_n,"
         "auger_vertical_n,auger_traction_n,screed_height_m,screed_angle_deg,inserted,moving,settled,"
-        "inserted_mass_kg";
+        "inserted_mass_kg,tracked_combined_rad_s";
     paver_ = resume ? CsvWriter::reopen(dir + "/paver.csv", size) : CsvWriter(dir + "/paver.csv", header);
+    const char* tracked = "time,particle,omega_x_rad_s,omega_y_rad_s,omega_z_rad_s,combined_rad_s,rotation_rad";
+    tracked_ =
+        resume ? CsvWriter::reopen(dir + "/tracked.csv", tracked_size) : CsvWriter(dir + "/tracked.csv", tracked);
   }
   void after_step(const World& w) override {
     const double t = w.time();
@@ -323,10 +354,18 @@ class PaverRecorder final : public Recorder {
         // What the mat does to the tool: it carries it (up, > 0) and resists its travel (traction, > 0).
         fmt::format_to(std::back_inserter(row), ",{:.9g},{:.9g}", tool.force.z(), -tool.force.x());
       }
-      fmt::format_to(std::back_inserter(row), ",{:.9g},{:.9g},{},{},{},{:.9g}\n", w.walls[p_.wall_screed].point.z(),
-                     p_.settings.angle * 180.0 / kPi, p_.factory.inserted(), moving, settled,
-                     p_.factory.inserted_mass());
+      fmt::format_to(std::back_inserter(row), ",{:.9g},{:.9g},{},{},{},{:.9g},{:.9g}\n",
+                     w.walls[p_.wall_screed].point.z(), p_.settings.angle * 180.0 / kPi, p_.factory.inserted(), moving,
+                     settled, p_.factory.inserted_mass(), p_.tracked_combined(w));
       paver_.write(row);
+      std::string rows;
+      for (std::size_t k = 0; k < p_.state.tracked.size(); ++k) {
+        const std::int64_t id = p_.state.tracked[k];
+        const Vec3& o = w.particles.omega[w.index_of_id(id)];
+        fmt::format_to(std::back_inserter(rows), "{:.9g},{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}\n", t, id, o.x(), o.y(),
+                       o.z(), o.norm(), p_.state.rotation[k]);
+      }
+      if (!rows.empty()) tracked_.write(rows);
     }
     if (p_.finished() && !mat_written_) {
       write_mat(w);
@@ -335,8 +374,10 @@ class PaverRecorder final : public Recorder {
   }
   void save(BinaryWriter& out) override {
     paver_.flush();
+    tracked_.flush();
     out.put(kFilesTag);
     out.put<std::uint64_t>(paver_.size());
+    out.put<std::uint64_t>(tracked_.size());
     out.put(next_);
   }
 
@@ -348,12 +389,13 @@ class PaverRecorder final : public Recorder {
                      m.thickness, m.evenness, m.packing, m.density, m.particles);
     write_atomic(dir_ + "/mat.csv", text);
     paver_.flush();
+    tracked_.flush();
     output::write_particles_vtp(dir_ + "/paver_particles.vtp", w, {});
     output::write_walls_vtp(dir_ + "/paver_walls.vtp", w, 2.0 * p_.settings.width);
   }
   Paver& p_;
   std::string dir_;
-  CsvWriter paver_;
+  CsvWriter paver_, tracked_;
   double next_ = 0.0;
   bool mat_written_ = false;
 };
@@ -390,6 +432,10 @@ nlohmann::json Paver::summary(const World& w, double wall_seconds) const {
     j["mat_thickness_m"] = thick / static_cast<double>(m.size());
     j["mat_density_kg_m3"] = dens / static_cast<double>(m.size());
   }
+  j["tracked"] = state.tracked;
+  double rot = 0.0;
+  for (double r : state.rotation) rot += r;
+  if (!state.rotation.empty()) j["tracked_mean_rotation_rad"] = rot / static_cast<double>(state.rotation.size());
   j["wall_seconds"] = wall_seconds;
   return j;
 }
@@ -418,6 +464,8 @@ void Paver::save(BinaryWriter& out) const {
   out.put(static_cast<std::int32_t>(state.phase));
   out.put(state.t_settle);
   out.put(state.t_pave);
+  out.put_vector(state.tracked);
+  out.put_vector(state.rotation);
   factory.save(out);
 }
 
@@ -428,6 +476,9 @@ void Paver::restore(BinaryReader& in) {
   state.phase = static_cast<Phase>(phase);
   in.get(state.t_settle);
   in.get(state.t_pave);
+  in.get_vector(state.tracked);
+  in.get_vector(state.rotation);
+  if (state.rotation.size() != state.tracked.size()) throw InputError("the checkpoint's tracked particles are corrupt");
   factory.restore(in);
 }
 

@@ -63,6 +63,9 @@ struct PaverSettings {
   double record_every = 0.005;                   ///< s between rows of paver.csv
   double sample_length = 0.05;                   ///< m of each sampling box of mat.csv
   double moving_speed = 0.01;                    ///< m/s: a particle faster than this is moving, else settled
+  /// Particles tracked from the start of paving (Liu et al. 2022 follow ten): those nearest the middle of the head
+  /// of material in front of the tamper, half way up to its bottom.
+  int track = 10;
   double mass_rate() const { return speed * width * thickness * loose_density; }  ///< kg/s
 };
 
@@ -76,6 +79,8 @@ class Paver final : public Scenario {
   struct State {
     Phase phase = Phase::Filling;
     double t_settle = -1.0, t_pave = -1.0;  ///< s
+    std::vector<std::int64_t> tracked;      ///< ids of the tracked particles, chosen when paving starts
+    std::vector<double> rotation;           ///< per tracked particle: the time integral of |omega| since then, rad
   } state;
   std::size_t wall_base = 0, wall_screed = 0, wall_tamper = 0, wall_auger = 0;
   static constexpr int kTools = 3;
@@ -114,11 +119,16 @@ class Paver final : public Scenario {
   /// The mat from the start block to a screed length behind the screed's trailing edge, in boxes of
   /// `sample_length`.
   std::vector<MatSample> mat(const World& w) const;
+  /// The mean over the tracked particles of each one's combined angular velocity |omega| (rad/s; Liu et al. 2022:
+  /// per particle, then averaged), 0 before paving.
+  double tracked_combined(const World& w) const;
 
  private:
   void start_settling(World& world);
   void start_paving(World& world);
+  void choose_tracked(const World& world);
   MotionHandle travel_[kTools], travel_hopper_, vibration_[2];
+  double x_head_ = 0.0;     ///< the tamper's front at the start, m
   double fill_mass_ = 0.0;  ///< kg of the fill
   Vec3 fill_lo_, fill_hi_;  ///< its box, m
 };

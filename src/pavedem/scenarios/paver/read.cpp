@@ -63,6 +63,7 @@ std::unique_ptr<Scenario> read_paver(Section& top, SceneContext& ctx) {
   s.record_every = c.number("record_every", 0.005, Range::positive());
   s.sample_length = c.number("sample_length", 0.05, Range::positive());
   s.moving_speed = c.number("moving_speed", 0.01, Range::positive());
+  s.track = static_cast<int>(c.integer("track", Range::closed(0, 100000)).value_or(10));
   if (s.auger_shaft >= s.auger_radius)
     c.error("auger_shaft",
             fmt::format("{:g} m is not below the flight's radius {:g} m", s.auger_shaft, s.auger_radius));
