@@ -294,6 +294,10 @@ class Driver:
                     say(f"plots in {os.path.join(self.out, 'plots')}")
             except ImportError as e:
                 say(f"no plots (needs python3-matplotlib): {e}")
+        if done:
+            from .cir import write_cir
+            for path in write_cir(self.out, self.keys, list(self.rows.values())):
+                say(f"compaction increase ratio in {path}")
         say(f"{done} of {total} runs done, {failed} failed, in {time.monotonic() - t0:.1f} s; table in "
             f"{self.table_path}")
         if code == 4:
