@@ -161,11 +161,27 @@ void Wall::mesh_contacts(const Vec3& x, double r, double reach, std::vector<Mesh
   const Vec3 x0 = to_initial(x);
   const double range = r + std::max(reach, 0.0);
   mesh->grid.candidates(x0 - Vec3::Constant(range), x0 + Vec3::Constant(range), scratch);
+  mesh_contacts_among(x, r, reach, scratch, out);
+}
+
+void Wall::mesh_candidates(const Vec3& x, double r, double range, std::vector<int>& out,
+                           std::vector<int>& scratch) const {
+  const Vec3 x0 = to_initial(x);
+  const double reach = r + range;
+  mesh->grid.candidates(x0 - Vec3::Constant(reach), x0 + Vec3::Constant(reach), scratch);
+  for (int t : scratch)
+    if (closest_point(mesh->mesh, t, x0).distance <= reach) out.push_back(t);
+}
+
+void Wall::mesh_contacts_among(const Vec3& x, double r, double reach, const std::vector<int>& candidates,
+                               std::vector<MeshContact>& out) const {
+  const Vec3 x0 = to_initial(x);
   const std::size_t first = out.size();
-  sphere_mesh_contacts(mesh->mesh, scratch, x0, r, reach, out);
+  sphere_mesh_contacts(mesh->mesh, candidates, x0, r, reach, out);
+  const bool turn = turned();
   for (std::size_t c = first; c < out.size(); ++c) {
     out[c].point = to_current(out[c].point);
-    out[c].normal = orientation * out[c].normal;
+    if (turn) out[c].normal = orientation * out[c].normal;
   }
 }
 

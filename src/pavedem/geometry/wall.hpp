@@ -54,10 +54,21 @@ struct Wall {
   /// world frame; `scratch` holds the candidate triangles. Appends to `out`.
   void mesh_contacts(const Vec3& x, double r, double reach, std::vector<MeshContact>& out,
                      std::vector<int>& scratch) const;
+  /// The same among the triangles `candidates` (a superset of those within reach, as mesh_candidates() gives).
+  void mesh_contacts_among(const Vec3& x, double r, double reach, const std::vector<int>& candidates,
+                           std::vector<MeshContact>& out) const;
+  /// Appends to `out` the triangles that come within `range` of the sphere (centre x, radius r) now.
+  void mesh_candidates(const Vec3& x, double r, double range, std::vector<int>& out, std::vector<int>& scratch) const;
   /// Where the world point x was at t = 0 in the wall's frame: point0 + orientation^-1 (x - point).
-  Vec3 to_initial(const Vec3& x) const { return point0 + orientation.conjugate() * (x - point); }
+  Vec3 to_initial(const Vec3& x) const {
+    return turned() ? Vec3(point0 + orientation.conjugate() * (x - point)) : Vec3(point0 + (x - point));
+  }
   /// Where the wall's material point X0 (at t = 0) is now.
-  Vec3 to_current(const Vec3& x0) const { return point + orientation * (x0 - point0); }
+  Vec3 to_current(const Vec3& x0) const {
+    return turned() ? Vec3(point + orientation * (x0 - point0)) : Vec3(point + (x0 - point0));
+  }
+  /// Whether the wall has turned from its pose at t = 0 (else its frame is only moved).
+  bool turned() const { return orientation.w() != 1.0; }
   /// Velocity of the wall's material point at world position p.
   Vec3 velocity_at(const Vec3& p) const { return velocity + omega.cross(p - point); }
   /// Human-readable shape name ("plane", "disc", "cylinder", "mesh").

@@ -295,6 +295,7 @@ void World::rebuild_lists() {
   pp_.adopt(keys_);
   search_.wall_pairs(particles.x, particles.radius, walls, extra, keys_);
   pw_.adopt(keys_);
+  if (mesh_walls_) build_mesh_candidates(extra);
   // The laws of the new pairs, the displacement reference and the bounding box: per particle or per contact, in
   // parallel (minima and maxima do not depend on the order they are taken in).
   const std::size_t n = particles.size(), npp = pp_.size(), npw = pw_.size();
@@ -521,6 +522,21 @@ void World::set_wall_radii() {
     }
 }
 
+void World::build_mesh_candidates(double extra) {
+  const std::size_t npw = pw_.size();
+  mesh_cand_start_.assign(npw + 1, 0);
+  mesh_cand_.clear();
+  std::vector<int> scratch;
+  for (std::size_t k = 0; k < npw; ++k) {
+    const Wall& w = walls[pw_.j[k]];
+    if (w.shape == WallShape::Mesh) {
+      const std::uint32_t i = pw_.i[k];
+      w.mesh_candidates(particles.x[i], particles.radius[i], extra, mesh_cand_, scratch);
+    }
+    mesh_cand_start_[k + 1] = static_cast<std::uint32_t>(mesh_cand_.size());
+  }
+}
+
 int World::wall_history_stride() const {
   const bool mesh = std::any_of(walls.begin(), walls.end(), [](const Wall& w) { return w.shape == WallShape::Mesh; });
   const int h = interactions.max_history();
@@ -545,7 +561,8 @@ void World::wall_range(std::size_t k0, std::size_t k1) {
 }
 
 void World::mesh_wall_range(std::size_t k0, std::size_t k1) {
-  // A slot: the contact's normal at its last evaluation (zero: free) and the law's history. A contact found this
+  // The candidates: the triangles within reach plus the skin at the last rebuild (build_mesh_candidates). A slot:
+  // the contact's normal at its last evaluation (zero: free) and the law's history. A contact found this
   // step takes the slot whose normal is nearest its own (cosine above kMeshSlotMatch), best pairs first, so that
   // tangential history follows a contact across triangles, edges and vertices; the others take free slots, and
   // slots that found no contact are cleared.
@@ -560,7 +577,8 @@ void World::mesh_wall_range(std::size_t k0, std::size_t k1) {
     const ContactLaw& law = *laws[pw_.law[k]];
     double* hist = pw_.history.data() + k * static_cast<std::size_t>(pw_.stride);
     found.clear();
-    w.mesh_contacts(P.x[i], P.radius[i], law.reach(), found, scratch);
+    scratch.assign(mesh_cand_.begin() + mesh_cand_start_[k], mesh_cand_.begin() + mesh_cand_start_[k + 1]);
+    w.mesh_contacts_among(P.x[i], P.radius[i], law.reach(), scratch, found);
     if (found.size() > static_cast<std::size_t>(kMeshSlots)) {  // the deepest ones
       std::partial_sort(found.begin(), found.begin() + kMeshSlots, found.end(),
                         [](const MeshContact& a, const MeshContact& b) { return a.overlap > b.overlap; });

@@ -169,6 +169,9 @@ class World {
   int wall_history_stride() const;
   /// wall_radius_ from the walls (initialize(), restore_state()).
   void set_wall_radii();
+  /// For each (particle, mesh) contact of pw_, the triangles within its radius plus `extra` now (the candidates of
+  /// its contacts until the next rebuild, as the list itself is): mesh_cand_start_, mesh_cand_.
+  void build_mesh_candidates(double extra);
   /// Particle p's force and torque from its contacts, gravity and damping; with `kick` also its second half kick.
   void sum_particle(std::size_t p, bool kick);
   /// sum_particle from adjacency entry s on, with f and t the sums of the entries before it.
@@ -202,6 +205,8 @@ class World {
   std::vector<double> wall_rows_;
   bool mesh_walls_ = false;   // whether any wall is a mesh (initialize())
   bool lists_stale_ = false;  // particles were inserted since the last rebuild: the next step rebuilds
+  std::vector<std::uint32_t> mesh_cand_start_;  // per wall contact k: its mesh triangles mesh_cand_[start[k]..[k+1])
+  std::vector<int> mesh_cand_;
   NeighborSearch search_;
   std::vector<PairKey> keys_;
   ContactSet pp_{false}, pw_;  // particle pairs feed no servo: no stiffness or damping kept

@@ -181,6 +181,7 @@ void World::restore_state(BinaryReader& in) {
   set_wall_radii();
   restore_contacts(in, pp_, m, m, nlaws);
   restore_contacts(in, pw_, m, walls.size(), nlaws);
+  if (mesh_walls_) build_mesh_candidates(interactions.max_reach() + skin_);  // not in the image: a superset again
   pp_.radius_eff.resize(pp_.size());
   pp_.mass_eff.resize(pp_.size());
   for (std::size_t k = 0; k < pp_.size(); ++k) set_pair_constants(k);
