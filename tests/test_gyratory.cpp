@@ -21,6 +21,8 @@
 namespace {
 
 using namespace pavedem;
+using pavedem::test::read_csv;
+using pavedem::test::slurp;
 namespace fs = std::filesystem;
 
 Wall gyrating_mould(double ramp) {
@@ -137,25 +139,6 @@ const std::string kScene =
     test::scene_text("small_gyratory_specimen", {{"speed_up = 16", "angle_deg = 1.25\nspeed_up = 16"},
                                                  {"gyrations = 10", "gyrations = 4"},
                                                  {"vtk_at = [0, 10]", "layers_at = [-1, 0, 4]\nvtk_at = [-1, 4]"}});
-
-std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> row;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) row.push_back(cell);
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 /// Runs the small specimen (or the scene `text`) into a fresh temporary folder and returns it.
 fs::path run_small(const std::string& name, int threads, const std::vector<std::string>& overrides = {},

@@ -15,9 +15,11 @@
 #include "pavedem/io/run.hpp"
 #include "pavedem/io/scene.hpp"
 #include "pavedem/scenarios/registry.hpp"
+#include "util.hpp"
 
 namespace fs = std::filesystem;
 using namespace pavedem;
+using pavedem::test::slurp;
 
 namespace {
 
@@ -180,13 +182,6 @@ const bool registered = [] {
       {"contact_clock", "counts the steps in contact (tests only)", &read_contact_clock, &analyze_contact_clock, {}});
   return true;
 }();
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 const std::string kScene = std::string(PAVEDEM_SOURCE_DIR) + "/tests/data/scenes/probe_drop.toml";
 

@@ -106,6 +106,27 @@ inline void linear_everywhere(World& w, double kn, double kt, double e, double m
     for (int b = a; b < n; ++b) w.interactions.set(a, b, std::make_unique<LinearLaw>(LinearLaw::Params{kn, kt, e, mu}));
 }
 
+/// The bytes of a file ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// The rows of a CSV file split at commas (no quoting: pavedem's own tables), the header first.
+inline std::vector<std::vector<std::string>> read_csv(const std::filesystem::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(slurp(p));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream l(line);
+    for (std::string c; std::getline(l, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 /// A fresh, empty folder for the running test: PREFIX_PID_SUITE_TEST under the temporary folder.
 inline std::filesystem::path fresh_test_folder(const std::string& prefix) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
