@@ -1,18 +1,21 @@
 // The paver: a mat of asphalt mix laid on a base and pre-compacted by the paver's auger, tamper and screed (Liu et
 // al. 2022; Wang et al. 2021). The machine is made of walls: the base (a plane), two side fences (planes), a start
-// block behind the mat (a plane), and the tools as mesh walls (built-in shapes, geometry/shapes.hpp) with motion
-// components: the auger turns about its axis, the tamper and the screed vibrate vertically, and all three travel at
-// the paving speed once paving starts. A particle factory (factory.hpp) fills a region in front of the tamper at
-// the mass rate that paving needs, speed x width x thickness x loose density, travelling with the paver.
+// block behind the mat (a plane), the hopper's front (a plane travelling with the paver), and the tools as mesh
+// walls (built-in shapes, geometry/shapes.hpp) with motion components: the auger turns about its axis, the tamper
+// and the screed vibrate vertically, and all three travel at the paving speed once paving starts. A particle factory
+// (factory.hpp) fills the region between the auger and the hopper's front at the mass rate that paving needs,
+// speed x width x thickness x loose density, travelling with the paver. `track` particles are followed from the
+// start of paving (tracked.csv).
 //
 // Frame: x is the paving direction, y across the lane (the fences at y = +-width/2), z up from the base (z = 0).
 // At the start the screed's trailing edge stands at x = 0 over the start block's face, the tamper in front of the
 // screed, the auger in front of the tamper; the mat is laid behind the screed, at x < its trailing edge.
 //
 // Phases (simulated time):
-//   filling   the fill is poured (loose, without overlap, round the tools, from the start block to the hopper's
-//             front: the mass of a head `head_height` deep at the loose density), what fits when the scene is built,
-//             the rest as the pour falls, for `fill_time` at least and until it is all in;
+//   filling   the fill is poured loose, without overlap, round the tools: under the screed and tamper what fits
+//             below their bottoms, in front of the tamper up to the hopper's front the mass of a head `head_height`
+//             deep at the loose density; what fits when the scene is built, the rest as the pour falls, for
+//             `fill_time` at least and until it is all in;
 //   settling  gravity only for `settle_time` more;
 //   paving    the tools travel at `speed` and vibrate, the factory follows and inserts at the mass rate, until the
 //             screed's trailing edge has moved `length`;
